@@ -14,6 +14,7 @@
 #include "railwear/indices.h"
 #include "railwear/line.h"
 #include "railwear/material.h"
+#include "railwear/safety.h"
 #include "railwear/thermal.h"
 #include "railwear/track.h"
 #include "railwear/update.h"
@@ -48,6 +49,7 @@ typedef struct rw_case_dynamics {
     double y_range;           /* m: geometry table from -y_range to +y_range */
     double y_step;            /* m: geometry table spacing */
     double run_length;        /* m of the line simulated from its start (0 = the whole line) */
+    int segments;             /* independent runs the line is cut into at stations, run in parallel */
 } rw_case_dynamics;
 
 typedef struct rw_case_output {
@@ -75,6 +77,7 @@ typedef struct rw_case {
     rw_forecast_params forecast;/* re-profiling limits */
     char *measured;           /* optional CSV of measured reference dimensions */
     char *source_path;        /* the case file as given */
+    rw_safety_params safety;  /* running-safety checks of every dynamics run (safety.h) */
 } rw_case;
 
 extern const rw_cfg_schema rw_case_schema;

@@ -92,6 +92,58 @@ typedef struct rw_rcf_risk {
 int rw_rcf_risk_eval(rw_rcf_risk *out, double N, double Fx, double Fy, double a, double b,
                      double k, double sigma_y, double subsurface_limit);
 
+/* ---- distributions of the risk indices ------------------------------------------------ */
+
+/* Fixed bins, all of the form (lo, hi] (a value on an edge goes to the lower bin, up to
+ * the rounding of the edge itself; FI_surf = 0 exactly is in the bin below 0, like the
+ * region rule "surface when FI_surf > 0").
+ *   FI_surf: bin 0 = (-inf, -1.0], bins 1..32 of 0.05 over (-1.0, 0.6], bin 33 = (0.6, inf)
+ *            (the bins above 0, 21..33, hold exactly the surface-ratchetting running)
+ *   p0/k:    bins 0..79 of 0.25 over (0, 20], bin 80 = (20, inf)  (p0/k = 0 in bin 0)
+ *   mu_eff:  bins 0..39 of 0.02 over (0, 0.8], bin 40 = (0.8, inf) (mu_eff = 0 in bin 0;
+ *            within 1e-9 bin widths above an edge counts as on it: a full-slip contact has
+ *            mu_eff = mu up to rounding, and a round mu sits on an edge)
+ * The shakedown map is the joint (mu_eff, p0/k) histogram on the same bins. */
+#define RW_RCF_FI_LO (-1.0)
+#define RW_RCF_FI_STEP 0.05
+#define RW_RCF_FI_NBINS 34
+#define RW_RCF_LOAD_STEP 0.25
+#define RW_RCF_LOAD_NBINS 81
+#define RW_RCF_MU_STEP 0.02
+#define RW_RCF_MU_NBINS 41
+
+/* Weighted distributions over contacts.  The weight of a contact is the distance its
+ * contact point rolls (ds x case weight, m): for a wheel proportional to its load cycles
+ * ds / (2 pi R), for a rail to the wheel passages over the length ds.  A two-point
+ * contact adds both points.  Plain data (no pointers): copy, merge or memset freely. */
+typedef struct rw_rcf_dist {
+    double weight;                            /* sum of weights, m */
+    double contacts;                          /* number of contacts counted */
+    double fi[RW_RCF_FI_NBINS];               /* weight per FI_surf bin */
+    double load[RW_RCF_LOAD_NBINS];           /* weight per p0/k bin */
+    double region[RW_SHAKEDOWN_NREGIONS];     /* weight per shakedown region */
+    double map[RW_RCF_MU_NBINS * RW_RCF_LOAD_NBINS]; /* [mu_bin * RW_RCF_LOAD_NBINS + load_bin] */
+    double fi_max;                            /* max FI_surf (-inf when empty) */
+    double mu_at_fi_max, load_at_fi_max;      /* shakedown-map point of fi_max */
+    double load_max;                          /* max p0/k (0 when empty) */
+    double r_max;                             /* max p0/sigma_y (003 eq. 3; 0 when empty) */
+} rw_rcf_dist;
+
+/* Bin of a value on the axes above. */
+int rw_rcf_fi_bin(double fi_surf);
+int rw_rcf_load_bin(double load);
+int rw_rcf_mu_bin(double mu_eff);
+/* Edges (lo, hi] of bin b (+-INFINITY for the open bins); axis 0 FI_surf, 1 p0/k, 2 mu_eff.
+ * RW_EINPUT for a bin or axis out of range. */
+int rw_rcf_bin_edges(int axis, int b, double *lo, double *hi);
+
+/* Empty distribution (fi_max = -inf). */
+void rw_rcf_dist_clear(rw_rcf_dist *d);
+/* Count one contact with weight w >= 0 (no allocation). */
+void rw_rcf_dist_add(rw_rcf_dist *d, const rw_rcf_risk *r, double w);
+/* dst += src (maxima combined). */
+void rw_rcf_dist_merge(rw_rcf_dist *dst, const rw_rcf_dist *src);
+
 /* ---- where a crack sits on a wheel ------------------------------------------------- */
 
 enum { RW_WHEEL_ZONE_TREAD = 0, RW_WHEEL_ZONE_FLANGE_ROOT = 1, RW_WHEEL_ZONE_FLANGE = 2 };

@@ -17,7 +17,10 @@
  *      that side;
  *   7. RCF in the same pass: sigma_t(y_j) = max_i max(|p_t| - k, 0) with the k of
  *      each body, crack length per cycle c_p, averaged 1/(2 pi R_j) or 1/l_track,
- *      integrated over ds like the wear (004 eqs. 5–11, 14).
+ *      integrated over ds like the wear (004 eqs. 5–11, 14);
+ *   8. risk indices of the contact (p0/sigma_y, FI_surf, shakedown region, rcf.h) into
+ *      fixed-bin distributions per wheel and per rail side, weighted by ds (no
+ *      allocation per push).
  *
  * OPERATING CASES (002 eq. 26).  Before the states of case k call
  * rw_wearacc_begin_case(acc, w_k, l_k): w_k weights every later push and
@@ -82,7 +85,8 @@ typedef struct rw_wearacc_grid {
     size_t n;    /* bins */
 } rw_wearacc_grid;
 
-/* Risk indices per wheel over the run (distance-weighted by ds * weight). */
+/* Risk indices per wheel over the run (distance-weighted by ds * weight); the full
+ * distributions are rw_wearacc_wheel_dist / rw_wearacc_rail_dist below. */
 typedef struct rw_wearacc_risk {
     double distance;                 /* weighted distance of the pushes counted, m */
     double fi_max, r_max;            /* max FI_surf, max p0/sigma_y (rail sigma_y for r_max_rail) */
@@ -148,6 +152,18 @@ const double *rw_wearacc_wheel_crack(const rw_wearacc *acc, int wheel);
 const double *rw_wearacc_rail_crack(const rw_wearacc *acc, int side);
 /* Risk indices of a wheel's contacts (NULL when rcf is off or out of range). */
 const rw_wearacc_risk *rw_wearacc_wheel_risk(const rw_wearacc *acc, int wheel);
+
+/* Distributions of the risk indices (rcf.h rw_rcf_dist) of the contacts pushed since the
+ * last reset, NULL when rcf is off or out of range.  Wheel: the wheel material's k and
+ * sigma_y; rail side (0 left, 1 right): every wheel on that side, the rail material's.
+ * Weights ds x case weight: the sum is the distance rolled by the contact points. */
+const rw_rcf_dist *rw_wearacc_wheel_dist(const rw_wearacc *acc, int wheel);
+const rw_rcf_dist *rw_wearacc_rail_dist(const rw_wearacc *acc, int side);
+/* Where on the wheel profile each shakedown region runs: RW_SHAKEDOWN_NREGIONS rows of
+ * grid.n values, out[region * n + i] = weight of the wheel's contacts whose point s_wheel
+ * lies in wheel-grid bin i (contacts off the grid are only in the distribution).  Summed
+ * over a zone's bins this splits the regions by profile zone.  NULL when rcf is off. */
+const double *rw_wearacc_wheel_region_profile(const rw_wearacc *acc, int wheel);
 
 /* Mean over the listed wheels (002 eq. 26, 1/N_w sum_j): out has grid.n values.
  * wheels NULL = all. kind 0 = wear depth, 1 = crack length. */

@@ -103,6 +103,104 @@ int rw_rcf_risk_eval(rw_rcf_risk *out, double N, double Fx, double Fy, double a,
     return 0;
 }
 
+/* ---- distributions of the risk indices ------------------------------------------------ */
+
+/* Bins (lo, hi] of width step from 0: v in ((k-1) step, k step] has k = ceil(v / step - tol);
+ * bin index k - 1, with v <= 0 in bin 0 and everything above (nbins - 1) step in the last.
+ * tol (in bin widths) puts values a rounding error above an edge on the edge. */
+static int positive_bin(double v, double step, int nbins, double tol)
+{
+    double k = ceil(v / step - tol);
+    if (!(k > 1.0))
+        return 0; /* also NaN */
+    if (k > (double)(nbins - 1))
+        return nbins - 1;
+    return (int)k - 1;
+}
+
+int rw_rcf_fi_bin(double fi)
+{
+    /* k = ceil(FI / step) counted from 0, so FI = 0 falls in (-step, 0] exactly; bin = k + the
+     * number of bins between FI_LO and 0 */
+    if (!(fi > RW_RCF_FI_LO))
+        return 0;
+    double b = ceil(fi / RW_RCF_FI_STEP) + (double)lround(-RW_RCF_FI_LO / RW_RCF_FI_STEP);
+    if (b < 1.0)
+        return 1;
+    if (b > (double)(RW_RCF_FI_NBINS - 2))
+        return RW_RCF_FI_NBINS - 1;
+    return (int)b;
+}
+
+int rw_rcf_load_bin(double load) { return positive_bin(load, RW_RCF_LOAD_STEP, RW_RCF_LOAD_NBINS, 0.0); }
+
+/* Full slip gives mu_eff = mu, usually a round number on an edge, up to the rounding of
+ * |(Fx, Fy)| / N: those contacts must not scatter over two bins. */
+int rw_rcf_mu_bin(double mu) { return positive_bin(mu, RW_RCF_MU_STEP, RW_RCF_MU_NBINS, 1e-9); }
+
+int rw_rcf_bin_edges(int axis, int b, double *lo, double *hi)
+{
+    static const int nb[3] = {RW_RCF_FI_NBINS, RW_RCF_LOAD_NBINS, RW_RCF_MU_NBINS};
+    if (axis < 0 || axis > 2 || b < 0 || b >= nb[axis])
+        return RW_ERROR(RW_EINPUT, "rcf bins: no bin %d on axis %d", b, axis);
+    if (axis == 0) {
+        *lo = b == 0 ? -INFINITY : RW_RCF_FI_LO + (b - 1) * RW_RCF_FI_STEP;
+        *hi = b == nb[0] - 1 ? INFINITY : RW_RCF_FI_LO + b * RW_RCF_FI_STEP;
+        return 0;
+    }
+    double step = axis == 1 ? RW_RCF_LOAD_STEP : RW_RCF_MU_STEP;
+    *lo = b * step;
+    *hi = b == nb[axis] - 1 ? INFINITY : (b + 1) * step;
+    return 0;
+}
+
+void rw_rcf_dist_clear(rw_rcf_dist *d)
+{
+    memset(d, 0, sizeof *d);
+    d->fi_max = -INFINITY;
+}
+
+void rw_rcf_dist_add(rw_rcf_dist *d, const rw_rcf_risk *r, double w)
+{
+    int bl = rw_rcf_load_bin(r->load);
+    d->weight += w;
+    d->contacts += 1.0;
+    d->fi[rw_rcf_fi_bin(r->fi_surf)] += w;
+    d->load[bl] += w;
+    d->region[r->region] += w;
+    d->map[(size_t)rw_rcf_mu_bin(r->mu_eff) * RW_RCF_LOAD_NBINS + (size_t)bl] += w;
+    if (r->fi_surf > d->fi_max) {
+        d->fi_max = r->fi_surf;
+        d->mu_at_fi_max = r->mu_eff;
+        d->load_at_fi_max = r->load;
+    }
+    if (r->load > d->load_max)
+        d->load_max = r->load;
+    if (r->r_mtl > d->r_max)
+        d->r_max = r->r_mtl;
+}
+
+void rw_rcf_dist_merge(rw_rcf_dist *dst, const rw_rcf_dist *src)
+{
+    dst->weight += src->weight;
+    dst->contacts += src->contacts;
+    for (int i = 0; i < RW_RCF_FI_NBINS; i++)
+        dst->fi[i] += src->fi[i];
+    for (int i = 0; i < RW_RCF_LOAD_NBINS; i++)
+        dst->load[i] += src->load[i];
+    for (int i = 0; i < RW_SHAKEDOWN_NREGIONS; i++)
+        dst->region[i] += src->region[i];
+    for (size_t i = 0; i < (size_t)RW_RCF_MU_NBINS * RW_RCF_LOAD_NBINS; i++)
+        dst->map[i] += src->map[i];
+    if (src->fi_max > dst->fi_max) {
+        dst->fi_max = src->fi_max;
+        dst->mu_at_fi_max = src->mu_at_fi_max;
+        dst->load_at_fi_max = src->load_at_fi_max;
+    }
+    dst->load_max = fmax(dst->load_max, src->load_max);
+    dst->r_max = fmax(dst->r_max, src->r_max);
+}
+
 /* ---- schema ------------------------------------------------------------------------ */
 
 static const rw_cfg_key rcf_keys[] = {

@@ -23,6 +23,8 @@ struct rw_wearacc {
     double *wheel_crack;       /* nw * gw.n (rcf) */
     double *rail_crack;        /* 2 * gr.n (rcf) */
     rw_wearacc_risk *risk;     /* nw (rcf) */
+    rw_rcf_dist *dist;         /* nw wheels then 2 rail sides (rcf) */
+    double *region_s;          /* nw * RW_SHAKEDOWN_NREGIONS * gw.n: region weight over s_wheel (rcf) */
     double *rate_w, *rate_r;   /* per cell scratch */
     double *sig_w, *sig_r;     /* per strip scratch */
     double weight, l_track;
@@ -170,7 +172,9 @@ int rw_wearacc_new(rw_wearacc **out, const rw_wearacc_options *opt, const rw_mat
         a->wheel_crack = calloc((size_t)a->nw * a->gw.n, sizeof(double));
         a->rail_crack = calloc(2 * a->gr.n, sizeof(double));
         a->risk = calloc((size_t)a->nw, sizeof *a->risk);
-        if (!a->wheel_crack || !a->rail_crack || !a->risk) {
+        a->dist = calloc((size_t)a->nw + 2, sizeof *a->dist);
+        a->region_s = calloc((size_t)a->nw * RW_SHAKEDOWN_NREGIONS * a->gw.n, sizeof(double));
+        if (!a->wheel_crack || !a->rail_crack || !a->risk || !a->dist || !a->region_s) {
             rc = RW_ERROR(RW_ENOMEM, "out of memory");
             goto cleanup;
         }
@@ -196,6 +200,8 @@ void rw_wearacc_free(rw_wearacc *a)
     free(a->wheel_crack);
     free(a->rail_crack);
     free(a->risk);
+    free(a->dist);
+    free(a->region_s);
     free(a->rate_w);
     free(a->rate_r);
     free(a->sig_w);
@@ -234,6 +240,9 @@ void rw_wearacc_reset(rw_wearacc *a)
             memset(&a->risk[w], 0, sizeof a->risk[w]);
             a->risk[w].fi_max = -INFINITY;
         }
+        for (int k = 0; k < a->nw + 2; k++)
+            rw_rcf_dist_clear(&a->dist[k]);
+        memset(a->region_s, 0, (size_t)a->nw * RW_SHAKEDOWN_NREGIONS * a->gw.n * sizeof(double));
     }
     memset(&a->st, 0, sizeof a->st);
     a->weight = 1.0;
@@ -367,6 +376,13 @@ int rw_wearacc_push_grid(rw_wearacc *a, const rw_contact_state *st, const rw_fas
             r->r_max = rk.r_mtl;
         if (rkr.r_mtl > r->r_max_rail)
             r->r_max_rail = rkr.r_mtl;
+        /* distributions: wheel (wheel material), rail side (rail material), and where on the
+           wheel profile each region runs (the bin of the contact point) */
+        rw_rcf_dist_add(&a->dist[st->wheel], &rk, fw);
+        rw_rcf_dist_add(&a->dist[a->nw + st->side], &rkr, fw);
+        double u = (st->s_wheel - a->gw.s0) / a->gw.ds;
+        if (u >= 0.0 && u < (double)a->gw.n)
+            a->region_s[((size_t)st->wheel * RW_SHAKEDOWN_NREGIONS + (size_t)rk.region) * a->gw.n + (size_t)u] += fw;
     }
     return 0;
 }
@@ -434,6 +450,11 @@ int rw_wearacc_merge(rw_wearacc *dst, const rw_wearacc *src)
             d->r_max = fmax(d->r_max, s->r_max);
             d->r_max_rail = fmax(d->r_max_rail, s->r_max_rail);
         }
+        for (int k = 0; k < dst->nw + 2; k++)
+            rw_rcf_dist_merge(&dst->dist[k], &src->dist[k]);
+        size_t nrs = (size_t)dst->nw * RW_SHAKEDOWN_NREGIONS * dst->gw.n;
+        for (size_t i = 0; i < nrs; i++)
+            dst->region_s[i] += src->region_s[i];
     }
     dst->st.pushes += src->st.pushes;
     dst->st.solved += src->st.solved;
@@ -475,6 +496,23 @@ const double *rw_wearacc_rail_crack(const rw_wearacc *a, int side)
 const rw_wearacc_risk *rw_wearacc_wheel_risk(const rw_wearacc *a, int wheel)
 {
     return a->risk && wheel >= 0 && wheel < a->nw ? &a->risk[wheel] : NULL;
+}
+
+const rw_rcf_dist *rw_wearacc_wheel_dist(const rw_wearacc *a, int wheel)
+{
+    return a->dist && wheel >= 0 && wheel < a->nw ? &a->dist[wheel] : NULL;
+}
+
+const rw_rcf_dist *rw_wearacc_rail_dist(const rw_wearacc *a, int side)
+{
+    return a->dist && (side == 0 || side == 1) ? &a->dist[a->nw + side] : NULL;
+}
+
+const double *rw_wearacc_wheel_region_profile(const rw_wearacc *a, int wheel)
+{
+    return a->region_s && wheel >= 0 && wheel < a->nw
+               ? a->region_s + (size_t)wheel * RW_SHAKEDOWN_NREGIONS * a->gw.n
+               : NULL;
 }
 
 int rw_wearacc_wheel_mean(const rw_wearacc *a, const int *wheels, size_t nw, int kind, double *out)

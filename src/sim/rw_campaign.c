@@ -21,6 +21,8 @@
 #include "railwear/campaign.h"
 
 #include <math.h>
+#include <time.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -173,19 +175,75 @@ static int refresh_geometry(rw_campaign *cp)
         return rc;
     }
     /* a fresh integrator too: each run starts from the same state whatever ran before */
-    rw_dynamics_free(cp->dyn);
+    for (int k = 0; k < cp->nseg; k++) {
+        rw_dynamics_free(cp->seg_dyn[k]);
+        cp->seg_dyn[k] = NULL;
+    }
     cp->dyn = NULL;
-    RW_CHECK(rw_dynamics_new(&cp->dyn, cp->veh, cp->line, NULL, &cp->dopt));
-    for (size_t p = 0; p < cp->npairs; p++) {
+    for (size_t p = 0; p < cp->npairs; p++)
         if (rw_wrgeom_table_fallbacks(cp->table[p]) > 0)
             rw_log_debug("contact geometry of wheel pair %zu: %zu table node(s) from a neighbour", p + 1,
                          rw_wrgeom_table_fallbacks(cp->table[p]));
-        RW_CHECK(rw_dynamics_set_geometry(cp->dyn, p, cp->table[p]));
-        for (int side = 0; side < 2; side++) {
-            rw_dyn_flange_tip tip;
-            if (rw_dyn_flange_tip_from_profile(&tip, cp->wheel[2 * p + side], pair_radius(cp, p)) == 0)
-                RW_CHECK(rw_dynamics_set_flange_tip(cp->dyn, p, side, &tip));
+    for (int k = 0; k < cp->nseg; k++) {
+        rw_dyn_options o = cp->dopt;
+        if (cp->nseg > 1) {
+            o.s_start = cp->seg_bounds[k];
+            o.s_end = cp->seg_bounds[k + 1];
         }
+        RW_CHECK(rw_dynamics_new(&cp->seg_dyn[k], cp->veh, cp->line, NULL, &o));
+        rw_dynamics *dyn = cp->seg_dyn[k];
+        for (size_t p = 0; p < cp->npairs; p++) {
+            RW_CHECK(rw_dynamics_set_geometry(dyn, p, cp->table[p]));
+            for (int side = 0; side < 2; side++) {
+                rw_dyn_flange_tip tip;
+                if (rw_dyn_flange_tip_from_profile(&tip, cp->wheel[2 * p + side], pair_radius(cp, p)) == 0)
+                    RW_CHECK(rw_dynamics_set_flange_tip(dyn, p, side, &tip));
+            }
+        }
+    }
+    cp->dyn = cp->seg_dyn[0];
+    return 0;
+}
+
+/* Where the run is cut into dynamics.segments independent runs: at the station
+ * nearest to each equal share of the simulated length (stops are where the
+ * vehicle is at rest, so a run that starts there at rest, centred, loses
+ * little), or at the share itself where no station lies within half a share.  A function of
+ * the case alone, so the results do not depend on the thread count. */
+static int segment_bounds(rw_campaign *cp)
+{
+    int n = cp->c->dynamics.segments > 1 ? cp->c->dynamics.segments : 1;
+    cp->nseg = n;
+    cp->seg_dyn = calloc((size_t)n, sizeof *cp->seg_dyn);
+    cp->seg_bounds = calloc((size_t)n + 1, sizeof *cp->seg_bounds);
+    if (!cp->seg_dyn || !cp->seg_bounds)
+        return RW_ERROR(RW_ENOMEM, "out of memory");
+    double s0 = 0, s1 = cp->line_length;
+    cp->seg_bounds[0] = s0;
+    cp->seg_bounds[n] = s1;
+    const rw_line_params *lp = rw_line_get_params(cp->line);
+    double share = (s1 - s0) / n, ds = cp->c->campaign.sample_distance;
+    if (n > 1 && !(share > 2 * ds))
+        return RW_ERROR(RW_EINPUT, "dynamics.segments = %d: the simulated %.0f m cannot be cut into that many runs",
+                        n, s1 - s0);
+    for (int k = 1; k < n; k++) {
+        /* the nearest station within half a share of the target, else the target */
+        double target = s0 + share * k, best = target, dbest = 0.5 * share;
+        for (size_t i = 0; i < lp->speed.nstations; i++) {
+            double ps = lp->speed.stations[i].position;
+            if (ps > cp->seg_bounds[k - 1] + ds && ps < s1 - ds && fabs(ps - target) < dbest) {
+                dbest = fabs(ps - target);
+                best = ps;
+            }
+        }
+        cp->seg_bounds[k] = best;
+    }
+    if (n > 1) {
+        char msg[512];
+        size_t len = 0;
+        for (int k = 0; k <= n && len < sizeof msg; k++)
+            len += (size_t)snprintf(msg + len, sizeof msg - len, "%s%.0f", k ? ", " : "", cp->seg_bounds[k]);
+        rw_log_info("dynamics: %d independent runs between s = %s m", n, msg);
     }
     return 0;
 }
@@ -259,10 +317,128 @@ static int dyn_progress(void *ctx, const rw_dyn_progress *p)
     return 0;
 }
 
+/* ---- the run cut into independent segments (dynamics.segments) -------------------- */
+
+typedef struct seg_run {
+    rw_campaign *cp;
+    int k;
+    double *fraction;          /* per segment, shared */
+    rw_contact_state *st;      /* the segment's states, replayed in order afterwards */
+    size_t n, cap;
+    int rc;
+    char msg[600];
+} seg_run;
+
+static int seg_push(void *ctx, const rw_contact_state *st)
+{
+    seg_run *r = ctx;
+    if (r->n == r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 4096;
+        rw_contact_state *q = realloc(r->st, cap * sizeof *q);
+        if (!q)
+            return RW_ERROR(RW_ENOMEM, "out of memory for the contact states of run segment %d", r->k + 1);
+        r->st = q;
+        r->cap = cap;
+    }
+    r->st[r->n++] = *st;
+    return 0;
+}
+
+static int seg_progress(void *ctx, const rw_dyn_progress *p)
+{
+    seg_run *r = ctx;
+    rw_campaign *cp = r->cp;
+#pragma omp atomic write
+    r->fraction[r->k] = p->fraction;
+    if (omp_get_thread_num() == 0) {
+        double sum = 0;
+        for (int k = 0; k < cp->nseg; k++) {
+            double f;
+#pragma omp atomic read
+            f = r->fraction[k];
+            sum += f;
+        }
+        rw_progress_update(&cp->progress, cp->runs_done + sum / cp->nseg);
+    }
+    if (rw_signal_pending())
+        return RW_ERROR(RW_EINTERRUPT, "interrupted at %.0f m of the line during wheel step %d of rail step %d",
+                        p->s, cp->wheel_step + 1, cp->rail_step + 1);
+    return 0;
+}
+
+/* Run the segments in parallel, each into its own buffer, then hand every state
+ * to `sink` in line order, as one run would. */
+static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const rw_contact_sink *sink,
+                        double *wall_s, double *sim_s)
+{
+    int n = cp->nseg, rc = 0;
+    seg_run *runs = calloc((size_t)n, sizeof *runs);
+    double *fraction = calloc((size_t)n, sizeof *fraction);
+    if (!runs || !fraction) {
+        free(runs);
+        free(fraction);
+        return RW_ERROR(RW_ENOMEM, "out of memory");
+    }
+    /* longest expected run first (simulated time), so two threads finish together */
+    int order[64];
+    for (int k = 0; k < n; k++) {
+        int i = k;
+        double tk = rw_line_time_at(cp->line, cp->seg_bounds[k + 1]) - rw_line_time_at(cp->line, cp->seg_bounds[k]);
+        while (i > 0) {
+            int o = order[i - 1];
+            double to = rw_line_time_at(cp->line, cp->seg_bounds[o + 1]) - rw_line_time_at(cp->line, cp->seg_bounds[o]);
+            if (to >= tk)
+                break;
+            order[i] = o;
+            i--;
+        }
+        order[i] = k;
+    }
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int q = 0; q < n; q++) {
+        int k = order[q];
+        seg_run *r = &runs[k];
+        r->cp = cp;
+        r->k = k;
+        r->fraction = fraction;
+        rw_contact_sink mine = {seg_push, r};
+        r->rc = rw_safety_run(&cp->c->safety, info, cp->seg_dyn[k], &mine, seg_progress, r, NULL);
+        if (r->rc < 0)
+            snprintf(r->msg, sizeof r->msg, "%s", rw_error_message());
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    *wall_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    *sim_s = 0;
+    for (int k = 0; k < n && rc == 0; k++) {
+        if (runs[k].rc < 0) {
+            /* the error text lives in the worker's thread: raise it here */
+            rc = runs[k].rc == RW_EINTERRUPT ? RW_ERROR(RW_EINTERRUPT, "%s", runs[k].msg)
+                                             : RW_ERROR(runs[k].rc, "run segment %d (s = %.0f .. %.0f m): %s", k + 1,
+                                                        cp->seg_bounds[k], cp->seg_bounds[k + 1], runs[k].msg);
+            break;
+        }
+        const rw_dyn_stats *ds = rw_dynamics_stats(cp->seg_dyn[k]);
+        *sim_s += ds->sim_time;
+        rw_log_debug("run segment %d (s = %.0f .. %.0f m): %.1f s simulated in %.1f s", k + 1, cp->seg_bounds[k],
+                     cp->seg_bounds[k + 1], ds->sim_time, ds->wall_time);
+        for (size_t i = 0; i < runs[k].n && rc == 0; i++)
+            rc = sink->push(sink->ctx, &runs[k].st[i]);
+    }
+    for (int k = 0; k < n; k++)
+        free(runs[k].st);
+    free(runs);
+    free(fraction);
+    return rc;
+}
+
 static void campaign_free(rw_campaign *cp)
 {
-    if (cp->dyn)
-        rw_dynamics_free(cp->dyn);
+    for (int k = 0; k < cp->nseg; k++)
+        rw_dynamics_free(cp->seg_dyn[k]);
+    free(cp->seg_dyn);
+    free(cp->seg_bounds);
     for (size_t p = 0; p < cp->npairs; p++) {
         if (cp->table)
             rw_wrgeom_table_free(cp->table[p]);
@@ -391,6 +567,7 @@ static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_run_option
     dopt.E = c->wheel.material.youngs_modulus;
     dopt.nu = c->wheel.material.poisson;
     cp->dopt = dopt;
+    RW_CHECK(segment_bounds(cp));
     RW_CHECK(refresh_geometry(cp));
     return 0;
 }
@@ -426,7 +603,14 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
     rw_atomic_file states = {0};
     if (c->output.contact_states)
         RW_CHECK(states_open(cp, &states));
-    int rc = rw_dynamics_run(cp->dyn, &sink, dyn_progress, cp);
+    /* running safety (safety.h): every state checked for wheel climb, lost contact,
+       lateral excursion beyond the geometry tables and NaN, before the sinks */
+    rw_safety_run_info safety_info = {cp->line, cp->veh, (const rw_profile *const *)cp->wheel, cp->nwheels,
+                                      c->dynamics.y_range, c->campaign.sample_distance, cp->rail_step + 1,
+                                      cp->wheel_step + 1};
+    double seg_wall = 0, seg_sim = 0;
+    int rc = cp->nseg > 1 ? run_segments(cp, &safety_info, &sink, &seg_wall, &seg_sim)
+                          : rw_safety_run(&c->safety, &safety_info, cp->dyn, &sink, dyn_progress, cp, NULL);
     if (rc == 0 && cp->thermal)
         rc = rw_thermal_flush(cp->thermal);
     if (rc == 0)
@@ -457,8 +641,8 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
         RW_CHECK(rw_step_indices_from_acc(&rec->indices, cp->iacc));
     }
     const rw_dyn_stats *ds = rw_dynamics_stats(cp->dyn);
-    rec->dyn_wall_s = ds->wall_time;
-    rec->dyn_sim_s = ds->sim_time;
+    rec->dyn_wall_s = cp->nseg > 1 ? seg_wall : ds->wall_time;
+    rec->dyn_sim_s = cp->nseg > 1 ? seg_sim : ds->sim_time;
     double L = rw_wearacc_represented_length(cp->acc[0]);
     /* rail wear per passage: every wheel of the vehicle, in wheel order */
     memset(cp->rail_run, 0, 2 * cp->rgrid.n * sizeof(double));

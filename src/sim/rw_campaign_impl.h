@@ -69,7 +69,10 @@ typedef struct rw_campaign {
     rw_profile *rail[2];       /* current left / right rail */
     rw_wrgeom **geom;          /* per pair */
     rw_wrgeom_table **table;   /* per pair */
-    rw_dynamics *dyn;
+    rw_dynamics *dyn;          /* the run's integrator (segment 1 when the run is cut) */
+    int nseg;                  /* dynamics.segments: independent runs along the line */
+    rw_dynamics **seg_dyn;     /* nseg integrators (seg_dyn[0] == dyn) */
+    double *seg_bounds;        /* nseg + 1 positions along the line, m */
     rw_thermal *thermal;       /* tread temperature model, or NULL */
     rw_indices_acc *iacc;      /* Y/Q and wear number per wheel over a run, or NULL */
     rw_indices_options iopt;   /* what the step indices compute */

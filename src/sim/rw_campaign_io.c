@@ -5,6 +5,7 @@
  *   steps/rRR_wWW/wheel_<name>.txt               every wheel after the step (mm)
  *   steps/rRR_wWW/wear.csv                       cumulative wear and crack depth per wheel
  *   steps/rRR_wWW/contact_points.csv             contact-point distribution per wheel
+ *   steps/rRR_wWW/rcf_indices.csv, shakedown_map.csv  RCF risk-index distributions (rcf on)
  *   rail_steps/rRR/rail_left.txt, rail_right.txt, rail_wear.csv
  *   refdims.csv                                  reference dimensions of every wheel and step
  *   summary.json, report.md                      results; run.json (written by main)
@@ -127,6 +128,338 @@ static int write_hist_csv(rw_campaign *cp, const char *rel)
     return commit(&f);
 }
 
+/* ---- RCF risk indices of a step: rcf_indices.csv and shakedown_map.csv ------------------
+ * Columns: every wheel (the distributions of its own sink), then rail_left and rail_right
+ * (every wheel on that side, summed over the sinks in wheel order).  The sinks hold the
+ * contacts of the step just run until the next step starts, so these files need nothing
+ * from the checkpoint; summary.json and report.md read them back (rcf_load), so a resumed
+ * run reports every step as the uninterrupted one. */
+
+#define RCF_NZONES (RW_ZONE_FLANGE_TIP + 1) /* tread, flange root, flange, flange tip */
+
+static int rcf_columns(rw_campaign *cp, rw_rcf_dist **out)
+{
+    int nw = cp->nwheels;
+    rw_rcf_dist *d = calloc((size_t)nw + 2, sizeof *d);
+    if (!d)
+        return RW_ERROR(RW_ENOMEM, "out of memory");
+    for (int k = 0; k < nw + 2; k++)
+        rw_rcf_dist_clear(&d[k]);
+    for (int w = 0; w < nw; w++) {
+        const rw_rcf_dist *src = rw_wearacc_wheel_dist(cp->acc[w], w);
+        if (src)
+            d[w] = *src;
+        for (int side = 0; side < 2; side++) {
+            const rw_rcf_dist *rs = rw_wearacc_rail_dist(cp->acc[w], side);
+            if (rs)
+                rw_rcf_dist_merge(&d[nw + side], rs);
+        }
+    }
+    *out = d;
+    return 0;
+}
+
+/* Share v / W of a column, NaN (empty field) when the column saw no contact. */
+static void rcf_share(FILE *fp, double v, double W)
+{
+    if (W > 0.0)
+        fprintf(fp, ",%.10g", v / W);
+    else
+        fprintf(fp, ",");
+}
+
+static void rcf_value(FILE *fp, double v)
+{
+    if (isfinite(v))
+        fprintf(fp, ",%.10g", v);
+    else
+        fprintf(fp, ",");
+}
+
+static void rcf_edge(FILE *fp, double v)
+{
+    if (isinf(v))
+        fprintf(fp, ",%s", v < 0 ? "-inf" : "inf");
+    else
+        fprintf(fp, ",%.10g", v);
+}
+
+static int write_rcf_indices(rw_campaign *cp, const char *rel, const rw_rcf_dist *d)
+{
+    int nw = cp->nwheels, ncol = nw + 2;
+    size_t n = cp->wgrid.n;
+    /* region weight per zone of the wheel profile (classified on the new profile, as wear.csv) */
+    double *zr = calloc((size_t)nw * RCF_NZONES * RW_SHAKEDOWN_NREGIONS, sizeof(double));
+    int *zone = malloc(n * sizeof(int));
+    if (!zr || !zone) {
+        free(zr);
+        free(zone);
+        return RW_ERROR(RW_ENOMEM, "out of memory");
+    }
+    for (size_t i = 0; i < n; i++)
+        zone[i] = rw_campaign_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y,
+                                         cp->wgrid.s0 + ((double)i + 0.5) * cp->wgrid.ds);
+    for (int w = 0; w < nw; w++) {
+        const double *rp = rw_wearacc_wheel_region_profile(cp->acc[w], w);
+        for (int r = 0; rp && r < RW_SHAKEDOWN_NREGIONS; r++)
+            for (size_t i = 0; i < n; i++)
+                if (zone[i] >= 0 && zone[i] < RCF_NZONES)
+                    zr[((size_t)w * RCF_NZONES + (size_t)zone[i]) * RW_SHAKEDOWN_NREGIONS + (size_t)r] +=
+                        rp[(size_t)r * n + i];
+    }
+    free(zone);
+
+    rw_atomic_file f;
+    int rc = open_out(&f, cp, rel);
+    if (rc < 0) {
+        free(zr);
+        return rc;
+    }
+    FILE *o = f.fp;
+    const rw_wearacc_options *dm = &cp->c->damage;
+    fprintf(o, "# RCF risk indices of the contacts of this wheel step (one run over the line on the profiles\n"
+               "# the step started with).  Weight of a contact = distance rolled by its contact point (ds):\n"
+               "# proportional to the load cycles of the wheel (ds / 2 pi R) and to the wheel passages over\n"
+               "# the rail; a two-point contact counts both points.  Wheel columns: that wheel, wheel material;\n"
+               "# rail_left / rail_right: every wheel on that rail, rail material.\n"
+               "# p0 = 3N / (2 pi a b); mu_eff = |(Fx, Fy)| / N; FI_surf = mu_eff - 2 pi a b k / (3 N) = mu_eff - k/p0;\n"
+               "# region: surface (surface ratchetting) when FI_surf > 0, else subsurface when p0/k > %g, else\n"
+               "# elastic (elastic or elastic shakedown).  Shares are of the column's total weight (distance_km);\n"
+               "# region_<zone>: by zone of the contact point on the new wheel profile (wear.csv zones), shares of\n"
+               "# the same total (all zones and regions add up to the region rows; rails: not split).\n"
+               "# Histogram bins are (lo, hi]; the first FI_surf bin and the last of each are open.\n",
+            dm->subsurface_limit > 0 ? dm->subsurface_limit : RW_SHAKEDOWN_SUBSURFACE_LIMIT);
+    fprintf(o, "quantity,bin,lo,hi");
+    char nm[32];
+    for (int w = 0; w < nw; w++) {
+        rw_campaign_wheel_name(nm, sizeof nm, w);
+        fprintf(o, ",%s", nm);
+    }
+    fprintf(o, ",rail_left,rail_right\n");
+
+    fprintf(o, "distance_km,,,");
+    for (int k = 0; k < ncol; k++)
+        fprintf(o, ",%.10g", d[k].weight / 1000.0);
+    fprintf(o, "\ncontacts,,,");
+    for (int k = 0; k < ncol; k++)
+        fprintf(o, ",%.0f", d[k].contacts);
+    static const char *const scalar[] = {"fi_surf_max", "mu_eff_at_fi_surf_max", "p0_k_at_fi_surf_max", "p0_k_max",
+                                         "p0_sigma_y_max"};
+    for (int q = 0; q < 5; q++) {
+        fprintf(o, "\n%s,,,", scalar[q]);
+        for (int k = 0; k < ncol; k++) {
+            int any = d[k].contacts > 0;
+            double v = q == 0 ? d[k].fi_max : q == 1 ? d[k].mu_at_fi_max : q == 2 ? d[k].load_at_fi_max
+                     : q == 3 ? d[k].load_max : d[k].r_max;
+            rcf_value(o, any ? v : NAN);
+        }
+    }
+    for (int r = 0; r < RW_SHAKEDOWN_NREGIONS; r++) {
+        fprintf(o, "\nregion,%s,,", rw_shakedown_region_names[r]);
+        for (int k = 0; k < ncol; k++)
+            rcf_share(o, d[k].region[r], d[k].weight);
+    }
+    for (int z = 0; z < RCF_NZONES; z++)
+        for (int r = 0; r < RW_SHAKEDOWN_NREGIONS; r++) {
+            fprintf(o, "\nregion_%s,%s,,", rw_campaign_zone_name(z), rw_shakedown_region_names[r]);
+            for (int w = 0; w < nw; w++)
+                rcf_share(o, zr[((size_t)w * RCF_NZONES + (size_t)z) * RW_SHAKEDOWN_NREGIONS + (size_t)r],
+                          d[w].weight);
+            fprintf(o, ",,");
+        }
+    static const char *const hname[2] = {"fi_surf", "p0_k"};
+    for (int h = 0; h < 2; h++) {
+        int nb = h == 0 ? RW_RCF_FI_NBINS : RW_RCF_LOAD_NBINS;
+        for (int b = 0; b < nb; b++) {
+            double lo, hi;
+            rw_rcf_bin_edges(h, b, &lo, &hi);
+            fprintf(o, "\n%s,%d", hname[h], b);
+            rcf_edge(o, lo);
+            rcf_edge(o, hi);
+            for (int k = 0; k < ncol; k++)
+                rcf_share(o, h == 0 ? d[k].fi[b] : d[k].load[b], d[k].weight);
+        }
+    }
+    fprintf(o, "\n");
+    free(zr);
+    return commit(&f);
+}
+
+static int write_shakedown_map(rw_campaign *cp, const char *rel, const rw_rcf_dist *d)
+{
+    int nw = cp->nwheels, ncol = nw + 2;
+    rw_atomic_file f;
+    RW_CHECK(open_out(&f, cp, rel));
+    FILE *o = f.fp;
+    fprintf(o, "# shakedown map of this wheel step: joint distribution of (mu_eff, p0/k) over the contacts,\n"
+               "# share of each column's weight (rcf_indices.csv) per cell; cells (lo, lo + %g] x (lo, lo + %g],\n"
+               "# the cell at mu_eff_lo = %g holds every mu_eff above it, at p0_k_lo = %g every p0/k above;\n"
+               "# only cells with running in some column are listed\n",
+            RW_RCF_MU_STEP, RW_RCF_LOAD_STEP, (RW_RCF_MU_NBINS - 1) * RW_RCF_MU_STEP,
+            (RW_RCF_LOAD_NBINS - 1) * RW_RCF_LOAD_STEP);
+    fprintf(o, "mu_eff_lo,p0_k_lo");
+    char nm[32];
+    for (int w = 0; w < nw; w++) {
+        rw_campaign_wheel_name(nm, sizeof nm, w);
+        fprintf(o, ",%s", nm);
+    }
+    fprintf(o, ",rail_left,rail_right\n");
+    for (int im = 0; im < RW_RCF_MU_NBINS; im++)
+        for (int il = 0; il < RW_RCF_LOAD_NBINS; il++) {
+            size_t c = (size_t)im * RW_RCF_LOAD_NBINS + (size_t)il;
+            int any = 0;
+            for (int k = 0; k < ncol && !any; k++)
+                any = d[k].map[c] > 0.0;
+            if (!any)
+                continue;
+            fprintf(o, "%.4g,%.4g", im * RW_RCF_MU_STEP, il * RW_RCF_LOAD_STEP);
+            for (int k = 0; k < ncol; k++)
+                fprintf(o, ",%.10g", d[k].weight > 0.0 ? d[k].map[c] / d[k].weight : 0.0);
+            fprintf(o, "\n");
+        }
+    return commit(&f);
+}
+
+static int write_rcf_step(rw_campaign *cp, const char *dir)
+{
+    char rel[320];
+    rw_rcf_dist *d = NULL;
+    RW_CHECK(rcf_columns(cp, &d));
+    snprintf(rel, sizeof rel, "%s/rcf_indices.csv", dir);
+    int rc = write_rcf_indices(cp, rel, d);
+    if (rc == 0) {
+        snprintf(rel, sizeof rel, "%s/shakedown_map.csv", dir);
+        rc = write_shakedown_map(cp, rel, d);
+    }
+    free(d);
+    return rc;
+}
+
+/* What summary.json and report.md give per step and column (wheels, then the rails). */
+typedef struct rcf_values {
+    double surface_share, fi_max, r_max;
+} rcf_values;
+
+/* Fields of one CSV line (split in place at ','). */
+static size_t split_fields(char *line, char **f, size_t maxf)
+{
+    size_t n = 0;
+    char *p = line;
+    line[strcspn(line, "\r\n")] = 0;
+    while (n < maxf) {
+        f[n++] = p;
+        char *c = strchr(p, ',');
+        if (!c)
+            break;
+        *c = 0;
+        p = c + 1;
+    }
+    return n;
+}
+
+static double field_number(const char *s)
+{
+    char *end;
+    if (!*s)
+        return NAN;
+    double v = strtod(s, &end);
+    return *end ? NAN : v;
+}
+
+/* Values of a step's rcf_indices.csv into out[nwheels + 2] (NaN where the file or a value is
+ * missing: rcf off, or an output directory from before these files). */
+static int rcf_load_step(const rw_campaign *cp, const rw_step_record *rec, rcf_values *out)
+{
+    int ncol = cp->nwheels + 2;
+    for (int k = 0; k < ncol; k++)
+        out[k] = (rcf_values){NAN, NAN, NAN};
+    char rel[128], path[CP_PATH];
+    snprintf(rel, sizeof rel, "steps/r%02d_w%02d/rcf_indices.csv", rec->rail_step, rec->wheel_step);
+    RW_CHECK(join(path, cp->out_dir, rel));
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return 0;
+    size_t maxf = (size_t)ncol + 4;
+    char **f = malloc(maxf * sizeof *f);
+    int *col = malloc((size_t)ncol * sizeof *col); /* field index of column k, -1 none */
+    char *line = NULL;
+    size_t cap = 0;
+    int rc = 0, header = 0;
+    if (!f || !col) {
+        rc = RW_ERROR(RW_ENOMEM, "out of memory");
+        goto cleanup;
+    }
+    while (getline(&line, &cap, fp) > 0) {
+        if (line[0] == '#')
+            continue;
+        size_t nf = split_fields(line, f, maxf);
+        if (!header) {
+            char nm[32];
+            for (int k = 0; k < ncol; k++) {
+                if (k < cp->nwheels)
+                    rw_campaign_wheel_name(nm, sizeof nm, k);
+                else
+                    snprintf(nm, sizeof nm, "rail_%s", k == cp->nwheels ? "left" : "right");
+                col[k] = -1;
+                for (size_t i = 4; i < nf; i++)
+                    if (strcmp(f[i], nm) == 0)
+                        col[k] = (int)i;
+            }
+            header = 1;
+            continue;
+        }
+        int q = strcmp(f[0], "fi_surf_max") == 0      ? 1
+                : strcmp(f[0], "p0_sigma_y_max") == 0 ? 2
+                : (strcmp(f[0], "region") == 0 && nf > 1 && strcmp(f[1], "surface") == 0) ? 3
+                                                                                           : 0;
+        if (!q)
+            continue;
+        for (int k = 0; k < ncol; k++) {
+            double v = col[k] >= 0 && (size_t)col[k] < nf ? field_number(f[col[k]]) : NAN;
+            if (q == 1)
+                out[k].fi_max = v;
+            else if (q == 2)
+                out[k].r_max = v;
+            else
+                out[k].surface_share = v;
+        }
+    }
+cleanup:
+    free(line);
+    free(f);
+    free(col);
+    fclose(fp);
+    return rc;
+}
+
+/* rcf_values of every step: nsteps x (nwheels + 2), or NULL when rcf is off. */
+static int rcf_load(const rw_campaign *cp, rcf_values **out)
+{
+    *out = NULL;
+    if (!cp->c->damage.rcf || cp->nsteps == 0)
+        return 0;
+    size_t ncol = (size_t)cp->nwheels + 2;
+    rcf_values *v = calloc(cp->nsteps * ncol, sizeof *v);
+    if (!v)
+        return RW_ERROR(RW_ENOMEM, "out of memory");
+    for (size_t k = 0; k < cp->nsteps; k++) {
+        int rc = rcf_load_step(cp, &cp->steps[k], v + k * ncol);
+        if (rc < 0) {
+            free(v);
+            return rc;
+        }
+    }
+    *out = v;
+    return 0;
+}
+
+static void json_rcf(rw_json *j, const rcf_values *v)
+{
+    rw_json_kv_number(j, "surface_ratchetting_share", v->surface_share);
+    rw_json_kv_number(j, "fi_surf_max", v->fi_max);
+    rw_json_kv_number(j, "p0_sigma_y_max", v->r_max);
+}
+
 static int write_rail_step(rw_campaign *cp, int rail_step)
 {
     char dir[256], rel[300];
@@ -211,6 +544,8 @@ int rw_campaign_write_step(rw_campaign *cp, const rw_step_record *rec)
     RW_CHECK(write_wear_csv(cp, rel));
     snprintf(rel, sizeof rel, "%s/contact_points.csv", dir);
     RW_CHECK(write_hist_csv(cp, rel));
+    if (cp->c->damage.rcf)
+        RW_CHECK(write_rcf_step(cp, dir));
     if (rec->wheel_step == cp->c->campaign.wheel_steps)
         RW_CHECK(write_rail_step(cp, rec->rail_step));
     if (cp->iacc)
@@ -288,7 +623,7 @@ static int forecast_reported_wheel(const rw_campaign *cp, rw_forecast_result *ou
     return rc;
 }
 
-static int write_summary(rw_campaign *cp, measured *m)
+static int write_summary(rw_campaign *cp, measured *m, const rcf_values *rv)
 {
     rw_atomic_file f;
     RW_CHECK(open_out(&f, cp, "summary.json"));
@@ -339,9 +674,22 @@ static int write_summary(rw_campaign *cp, measured *m)
                 rw_json_kv_string(&j, "crack_zone", rw_campaign_zone_name(wr->crack_zone));
             else
                 rw_json_kv_string(&j, "crack_zone", NULL);
+            if (rv)
+                json_rcf(&j, &rv[k * ((size_t)cp->nwheels + 2) + (size_t)w]);
             rw_json_end_object(&j);
         }
         rw_json_end_object(&j);
+        if (rv) {
+            rw_json_key(&j, "rail_rcf");
+            rw_json_begin_object(&j);
+            for (int side = 0; side < 2; side++) {
+                rw_json_key(&j, side ? "right" : "left");
+                rw_json_begin_object(&j);
+                json_rcf(&j, &rv[k * ((size_t)cp->nwheels + 2) + (size_t)cp->nwheels + (size_t)side]);
+                rw_json_end_object(&j);
+            }
+            rw_json_end_object(&j);
+        }
         rw_json_end_object(&j);
     }
     rw_json_end_array(&j);
@@ -411,7 +759,7 @@ static int write_summary(rw_campaign *cp, measured *m)
     return commit(&f);
 }
 
-static int write_report(rw_campaign *cp, measured *m)
+static int write_report(rw_campaign *cp, measured *m, const rcf_values *rv)
 {
     rw_atomic_file f;
     RW_CHECK(open_out(&f, cp, "report.md"));
@@ -439,6 +787,19 @@ static int write_report(rw_campaign *cp, measured *m)
                 mm_or_nan(w->dims.qR), mm_or_nan(w->dims.Hb), mm_or_nan(w->dims.Lbe), mm_or_nan(w->dims.Qr),
                 w->max_wear_mm, rw_campaign_zone_name(w->wear_zone), w->max_crack_mm,
                 w->crack_zone >= 0 ? rw_campaign_zone_name(w->crack_zone) : "");
+    }
+    if (rv) {
+        fprintf(o, "\n## RCF risk indices, wheel %s\n\nShare of the running in surface ratchetting "
+                   "(FI_surf > 0), maximum FI_surf and p0/sigma_y of each wheel step "
+                   "(steps/rRR_wWW/rcf_indices.csv).\n\n| rail step | wheel step | mileage km | surface ratchetting %% | "
+                   "max FI_surf | max p0/sigma_y |\n|---|---|---|---|---|---|\n",
+                c->campaign.report_wheel);
+        for (size_t k = 0; k < cp->nsteps; k++) {
+            const rw_step_record *r = &cp->steps[k];
+            const rcf_values *v = &rv[k * ((size_t)cp->nwheels + 2) + (size_t)cp->report_wheel];
+            fprintf(o, "| %d | %d | %.0f | %.2f | %.3f | %.2f |\n", r->rail_step, r->wheel_step, r->mileage_km,
+                    100.0 * v->surface_share, v->fi_max, v->r_max);
+        }
     }
     if (cp->nrail > 0) {
         fprintf(o, "\n## Rails\n\n| rail step | vehicle passes | total passes | max rail wear mm |\n|---|---|---|---|\n");
@@ -478,9 +839,13 @@ int rw_campaign_write_final(rw_campaign *cp)
         }
         m.loaded = 1;
     }
-    int rc = write_summary(cp, &m);
+    rcf_values *rv = NULL;
+    int rc = rcf_load(cp, &rv);
     if (rc == 0)
-        rc = write_report(cp, &m);
+        rc = write_summary(cp, &m, rv);
+    if (rc == 0)
+        rc = write_report(cp, &m, rv);
+    free(rv);
     if (rc == 0 && cp->c->output.plots)
         rc = rw_campaign_plots(cp);
     if (m.loaded)

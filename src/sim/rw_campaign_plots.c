@@ -5,12 +5,14 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "railwear/chart.h"
 #include "railwear/csv.h"
 #include "railwear/error.h"
 #include "railwear/figures.h"
 #include "railwear/fsutil.h"
 #include "railwear/log.h"
 #include "railwear/profile.h"
+#include "railwear/rcf.h"
 #include "rw_campaign_impl.h"
 
 #define PL_PATH 4096
@@ -108,6 +110,123 @@ static int finish_plot(const char *path, int rc)
 {
     if (rc == 0)
         return rw_registry_add(path);
+    return rc;
+}
+
+/* ---- shakedown map of the reported wheel --------------------------------------------------
+ * The (mu_eff, p0/k) distribution of every wheel step of rail step 1 (shakedown_map.csv),
+ * weighted by the mileage each step represents (km_step), with the limits the regions of
+ * rcf.h use: surface ratchetting above FI_surf = 0, i.e. p0/k = 1/mu_eff (Johnson's surface
+ * limit), and the subsurface limit p0/k = L (4 for line contact, damage.subsurface_limit)
+ * up to where it meets that curve (mu_eff = 1/L). */
+static int plot_shakedown_map(rw_campaign *cp, const char *wname)
+{
+    enum { NM = RW_RCF_MU_NBINS, NL = RW_RCF_LOAD_NBINS, NCURVE = 200 };
+    char file[PL_PATH], rel[256], title[256], cbar[128];
+    int rc = 0, nsteps = 0;
+    double km_total = 0.0;
+    rw_chart *ch = NULL;
+    double *dens = calloc((size_t)NM * NL, sizeof(double));
+    double *v = malloc((size_t)NM * NL * sizeof(double));
+    if (!dens || !v) {
+        rc = RW_ERROR(RW_ENOMEM, "out of memory");
+        goto cleanup;
+    }
+    for (size_t k = 0; k < cp->nsteps && cp->steps[k].rail_step == 1; k++) {
+        const rw_step_record *r = &cp->steps[k];
+        snprintf(rel, sizeof rel, "steps/r%02d_w%02d/shakedown_map.csv", r->rail_step, r->wheel_step);
+        RW_TRY(rw_path_join(file, PL_PATH, cp->out_dir, rel));
+        rw_csv_table t;
+        if (rw_csv_read(file, 3, &t) < 0)
+            continue; /* rcf off in that step's run, or no contact at all */
+        long cm = rw_csv_column(&t, "mu_eff_lo"), cl = rw_csv_column(&t, "p0_k_lo"), cw = rw_csv_column(&t, wname);
+        if (cm >= 0 && cl >= 0 && cw >= 0) {
+            for (size_t i = 0; i < t.nrows; i++) {
+                long im = lround(rw_csv_at(&t, i, (size_t)cm) / RW_RCF_MU_STEP);
+                long il = lround(rw_csv_at(&t, i, (size_t)cl) / RW_RCF_LOAD_STEP);
+                if (im >= 0 && im < NM && il >= 0 && il < NL)
+                    dens[(size_t)il * NM + (size_t)im] += r->km_step * rw_csv_at(&t, i, (size_t)cw);
+            }
+            km_total += r->km_step;
+            nsteps++;
+        }
+        rw_csv_free(&t);
+    }
+    if (nsteps == 0 || !(km_total > 0.0))
+        goto cleanup;
+    /* log10 of the share of the mileage per cell; empty cells left white */
+    double vmax = -INFINITY;
+    for (size_t i = 0; i < (size_t)NM * NL; i++) {
+        double s = dens[i] / km_total;
+        v[i] = s > 0.0 ? log10(s) : NAN;
+        if (s > 0.0)
+            vmax = fmax(vmax, v[i]);
+    }
+    vmax = ceil(vmax);
+    /* panel range: the occupied cells with a margin, at least the corner where the limits meet */
+    int im_hi = 0, il_hi = 0;
+    for (int j = 0; j < NL; j++)
+        for (int i = 0; i < NM; i++)
+            if (dens[(size_t)j * NM + (size_t)i] > 0.0) {
+                im_hi = i > im_hi ? i : im_hi;
+                il_hi = j > il_hi ? j : il_hi;
+            }
+    double vmin = vmax - 5.0;
+    for (size_t i = 0; i < (size_t)NM * NL; i++)
+        if (isfinite(v[i]) && v[i] < vmin)
+            v[i] = vmin;
+    double xm[NM], yl[NL];
+    for (int i = 0; i < NM; i++)
+        xm[i] = (i + 0.5) * RW_RCF_MU_STEP;
+    for (int j = 0; j < NL; j++)
+        yl[j] = (j + 0.5) * RW_RCF_LOAD_STEP;
+
+    RW_TRY(rw_chart_new(&ch, 1600, 1000));
+    snprintf(title, sizeof title, "%s: shakedown map of the %s wheel (rail step 1, %d wheel step%s, %.0f km)",
+             cp->c->name, wname, nsteps, nsteps == 1 ? "" : "s", km_total);
+    RW_TRY(rw_chart_title(ch, title));
+    rw_chart_axes *ax;
+    RW_TRY(rw_chart_add_axes(ch, &ax, 0, 0, 1, 1));
+    RW_TRY(rw_chart_axes_labels(ax, "below both limits: elastic or elastic shakedown; colour: share of the "
+                                    "running weighted by the mileage of each step",
+                                "traction coefficient \xce\xbc_eff = |(Fx, Fy)| / N",
+                                "load factor p\xe2\x82\x80 / k"));
+    double xhi = fmin(NM * RW_RCF_MU_STEP, fmax(0.5, ceil(((im_hi + 1) * RW_RCF_MU_STEP + 0.05) * 10.0) / 10.0));
+    double yhi = fmin(NL * RW_RCF_LOAD_STEP, fmax(8.0, 2.0 * ceil(((il_hi + 1) * RW_RCF_LOAD_STEP + 1.0) / 2.0)));
+    rw_chart_axes_xlim(ax, 0.0, xhi);
+    rw_chart_axes_ylim(ax, 0.0, yhi);
+    RW_TRY(rw_chart_heatmap(ax, NM, NL, xm, yl, v, RW_CMAP_VIRIDIS, vmin, vmax));
+    snprintf(cbar, sizeof cbar, "share of the mileage per cell (%.2g x %.2g), log\xe2\x82\x81\xe2\x82\x80",
+             RW_RCF_MU_STEP, RW_RCF_LOAD_STEP);
+    RW_TRY(rw_chart_colorbar(ax, RW_CMAP_VIRIDIS, vmin, vmax, cbar));
+
+    double L = cp->c->damage.subsurface_limit > 0 ? cp->c->damage.subsurface_limit : RW_SHAKEDOWN_SUBSURFACE_LIMIT;
+    double cx[NCURVE], cy[NCURVE];
+    double mu0 = 1.0 / yhi; /* where 1/mu leaves the top of the panel */
+    for (int i = 0; i < NCURVE; i++) {
+        cx[i] = mu0 + (xhi - mu0) * i / (NCURVE - 1.0);
+        cy[i] = 1.0 / cx[i];
+    }
+    rw_chart_style st = RW_CHART_STYLE_INIT;
+    st.color = (rw_color){200, 30, 30, 255};
+    st.line_width = 3.5;
+    st.label = "FI_surf = 0 (p\xe2\x82\x80/k = 1/\xce\xbc_eff): surface ratchetting above";
+    RW_TRY(rw_chart_line(ax, NCURVE, cx, cy, &st));
+    double sx[2] = {0.0, 1.0 / L}, sy[2] = {L, L};
+    char lab[96];
+    snprintf(lab, sizeof lab, "p\xe2\x82\x80/k = %g: subsurface flow above (left of the curve)", L);
+    st.color = (rw_color){20, 20, 20, 255};
+    st.dash = RW_DASH_DASHED;
+    st.label = lab;
+    RW_TRY(rw_chart_line(ax, 2, sx, sy, &st));
+    rw_chart_legend(ax, RW_LEGEND_UPPER_RIGHT);
+    char path[PL_PATH];
+    RW_TRY(plot_path(path, cp, "shakedown_map.png"));
+    RW_TRY(finish_plot(path, rw_chart_save(ch, path)));
+cleanup:
+    rw_chart_free(ch);
+    free(dens);
+    free(v);
     return rc;
 }
 
@@ -332,6 +451,10 @@ int rw_campaign_plots(rw_campaign *cp)
         RW_TRY(plot_path(path, cp, "contact_points.png"));
         RW_TRY(finish_plot(path, rw_figure_contact_distribution(path, &d)));
     }
+
+    /* RCF: shakedown map of the reported wheel (rcf_indices / shakedown_map.csv of the steps) */
+    if (cp->c->damage.rcf)
+        RW_TRY(plot_shakedown_map(cp, wname));
 
     /* rail profiles over the rail steps */
     if (cp->nrail > 0) {

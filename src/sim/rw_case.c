@@ -82,6 +82,11 @@ static const rw_cfg_key dynamics_keys[] = {
     {.name = "run_length", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 1e7, .def = "0",
      .offset = offsetof(rw_case_dynamics, run_length),
      .help = "simulate only the first run_length metres of the line (0 = the whole line; short runs for tests)"},
+    {.name = "segments", .type = RW_CFG_INT, .min = 1, .max = 64, .def = "1",
+     .offset = offsetof(rw_case_dynamics, segments),
+     .help = "cut the run at the stations nearest to equal shares of the line into this many independent "
+             "runs, each starting at rest centred on the track; they run in parallel on the threads "
+             "(results depend on this number, not on the thread count)"},
 };
 
 static const rw_cfg_schema dynamics_schema = {
@@ -138,6 +143,8 @@ static const rw_cfg_key case_keys[] = {
      .help = "re-profiling limits (EN 15313 mainline defaults; tram limits to be configured)"},
     {.name = "measured", .type = RW_CFG_PATH, .offset = offsetof(rw_case, measured),
      .help = "CSV of measured reference dimensions vs mileage (compared in the report)"},
+    {.name = "safety", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, safety), .sub = &rw_safety_schema,
+     .help = "running-safety checks: Y/Q vs Nadal, loss of contact, lateral excursion, NaN (docs/reliability.md)"},
 };
 
 const rw_cfg_schema rw_case_schema = {

@@ -176,7 +176,7 @@ log "cluster idle: $host, $ncpu CPUs, ports $ctld_port/$slurmd_port, $(sinfo -V)
 
 # ---- the sweep -----------------------------------------------------------------------
 sweep=$repo/tools/slurm/sweep_example.yaml
-short=(--set dynamics.run_length=300 --set dynamics.y_range=6 --set campaign.wheel_steps=2
+short=(--set dynamics.run_length=300 --set dynamics.y_range=10 --set campaign.wheel_steps=2
        --set campaign.rail_steps=1 --set output.plots=false)
 ntask=$("$rw" --sweep "$sweep" --list-tasks | grep -vc '^#')
 [ "$ntask" = 4 ] || fail "expected 4 tasks in $sweep, got $ntask"

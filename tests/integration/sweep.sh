@@ -13,7 +13,7 @@ cp "$rw" "$tmp/railwear" && rw=$tmp/railwear
 fails=0
 fail() { echo "FAIL $*"; fails=$((fails + 1)); }
 sweep=tools/slurm/sweep_example.yaml
-short=(--quiet --set dynamics.run_length=300 --set dynamics.y_range=6 --set campaign.wheel_steps=2
+short=(--quiet --set dynamics.run_length=300 --set dynamics.y_range=10 --set campaign.wheel_steps=2
        --set campaign.rail_steps=1 --set output.plots=false)
 cfg=config/florence_tram.yaml
 

@@ -51,12 +51,13 @@ def main():
                                             "--set", f"damage.nx={g}", "--set", f"damage.ny={g}"]))
     for w in (1, 2, 4):
         row(f"600 m, {w} wheel steps", run(["--set", "dynamics.run_length=600", "--set", f"campaign.wheel_steps={w}"]))
-    t1 = run(["--set", "dynamics.run_length=1200", "--set", "campaign.wheel_steps=1"], threads=1)
-    t2 = run(["--set", "dynamics.run_length=1200", "--set", "campaign.wheel_steps=1"], threads=2)
-    row("1200 m, 1 thread", t1)
-    row("1200 m, 2 threads", t2)
+    # thread scaling on the whole line (the case's dynamics.segments runs share the threads)
+    t1 = run(["--set", "campaign.wheel_steps=1"], threads=1)
+    t2 = run(["--set", "campaign.wheel_steps=1"], threads=2)
+    row("whole line, 1 wheel step, 1 thread", t1)
+    row("whole line, 1 wheel step, 2 threads", t2)
     if t1 and t2:
-        print(f"\nspeed-up on 2 threads: {t1['wall'] / t2['wall']:.2f}")
+        print(f"\nspeed-up on 2 threads: {t1['wall'] / t2['wall']:.2f} (identical results: {t1['km'] == t2['km']})")
     if os.environ.get("BENCH_FULL"):
         row("Florence 5 x 5, 2 threads", run(["--set", "campaign.rail_steps=5"], threads=2))
     with open("build/bench/campaign.csv", "w") as f:
