@@ -40,6 +40,7 @@ campaign:
 dynamics:
   creep_law: she          # Shen-Hedrick-Elkins on Kalker's linear theory (002 eq. 5)
   segments: 4             # the line cut at 3 stops into 4 runs that share the cores (docs/performance.md)
+  y_range: 20             # mm: worn flanges and check lips let the wheelsets reach the lateral stops
 
 measured: ../data/measured/florence_table5.csv
 

@@ -68,7 +68,7 @@ static void print_help(FILE *out)
             "                           --set vehicle.wheel_radius=0.33 or\n"
             "                           --set line.sections[2].radius=25; typed and checked\n"
             "                           like the file (repeatable, applied in order)\n"
-            "  -j, --threads N          OpenMP threads (default: OMP_NUM_THREADS or all cores);\n"
+            "  -j, --threads N          OpenMP threads, also -jN (default: OMP_NUM_THREADS or all cores);\n"
             "                           results do not depend on N\n"
             "      --check              validate CONFIG, print a summary and exit\n"
             "      --resume             continue after the last finished step in the output dir\n"
@@ -388,8 +388,9 @@ int main(int argc, char **argv)
             if (rw_cli_add_override(opt.overrides, &opt.n_overrides, set_storage,
                                     opt_value(argc, argv, &i, "--set")) < 0)
                 return usage_error("%s", rw_error_message());
-        } else if (is_opt(a, "--threads", "-j")) {
-            const char *v = opt_value(argc, argv, &i, "--threads");
+        } else if (is_opt(a, "--threads", "-j") || (strncmp(a, "-j", 2) == 0 && a[2] >= '0' && a[2] <= '9')) {
+            /* -j N, -jN (as make), --threads N, --threads=N */
+            const char *v = a[1] == 'j' && a[2] ? a + 2 : opt_value(argc, argv, &i, "--threads");
             char *end = NULL;
             errno = 0;
             long n = v ? strtol(v, &end, 10) : 0;

@@ -159,6 +159,8 @@ int rw_safety_lateral(rw_safety *s, int pair, double s_ref, double y);
  * wheel (the worst stretch of the run), add the run's warnings to `summary`
  * (may be NULL).  Returns the fault of a last stretch, else 0. */
 int rw_safety_finish(rw_safety *s, rw_safety_summary *summary);
+/* Add the warnings of `src` to `dst` (counts, lengths, the worse worst stretch). */
+void rw_safety_summary_merge(rw_safety_summary *dst, const rw_safety_summary *src);
 /* Warning stretches of the run so far (after finish: all). */
 size_t rw_safety_warnings(const rw_safety *s, int check);
 

@@ -327,6 +327,7 @@ typedef struct seg_run {
     size_t n, cap;
     int rc;
     char msg[600];
+    rw_safety_summary safety;  /* this segment's warnings, merged in order afterwards */
 } seg_run;
 
 static int seg_push(void *ctx, const rw_contact_state *st)
@@ -404,7 +405,7 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
         r->k = k;
         r->fraction = fraction;
         rw_contact_sink mine = {seg_push, r};
-        r->rc = rw_safety_run(&cp->c->safety, info, cp->seg_dyn[k], &mine, seg_progress, r, NULL);
+        r->rc = rw_safety_run(&cp->c->safety, info, cp->seg_dyn[k], &mine, seg_progress, r, &r->safety);
         if (r->rc < 0)
             snprintf(r->msg, sizeof r->msg, "%s", rw_error_message());
     }
@@ -421,6 +422,7 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
         }
         const rw_dyn_stats *ds = rw_dynamics_stats(cp->seg_dyn[k]);
         *sim_s += ds->sim_time;
+        rw_safety_summary_merge(&cp->safety, &runs[k].safety);
         rw_log_debug("run segment %d (s = %.0f .. %.0f m): %.1f s simulated in %.1f s", k + 1, cp->seg_bounds[k],
                      cp->seg_bounds[k + 1], ds->sim_time, ds->wall_time);
         for (size_t i = 0; i < runs[k].n && rc == 0; i++)
@@ -610,7 +612,7 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
                                       cp->wheel_step + 1};
     double seg_wall = 0, seg_sim = 0;
     int rc = cp->nseg > 1 ? run_segments(cp, &safety_info, &sink, &seg_wall, &seg_sim)
-                          : rw_safety_run(&c->safety, &safety_info, cp->dyn, &sink, dyn_progress, cp, NULL);
+                          : rw_safety_run(&c->safety, &safety_info, cp->dyn, &sink, dyn_progress, cp, &cp->safety);
     if (rc == 0 && cp->thermal)
         rc = rw_thermal_flush(cp->thermal);
     if (rc == 0)

@@ -10,6 +10,7 @@
 #include "railwear/indices.h"
 #include "railwear/progress.h"
 #include "railwear/refdims.h"
+#include "railwear/safety.h"
 #include "railwear/thermal.h"
 #include "railwear/wearacc.h"
 #include "railwear/wrgeom.h"
@@ -74,6 +75,7 @@ typedef struct rw_campaign {
     rw_dynamics **seg_dyn;     /* nseg integrators (seg_dyn[0] == dyn) */
     double *seg_bounds;        /* nseg + 1 positions along the line, m */
     rw_thermal *thermal;       /* tread temperature model, or NULL */
+    rw_safety_summary safety;  /* running-safety warnings of the runs of this process */
     rw_indices_acc *iacc;      /* Y/Q and wear number per wheel over a run, or NULL */
     rw_indices_options iopt;   /* what the step indices compute */
     rw_dyn_options dopt;       /* options the integrator is built with */

@@ -23,6 +23,7 @@
 #include "railwear/json.h"
 #include "railwear/log.h"
 #include "railwear/profile.h"
+#include "railwear/safety.h"
 #include "rw_campaign_impl.h"
 
 #define CP_PATH 4096
@@ -824,6 +825,12 @@ static int write_report(rw_campaign *cp, measured *m, const rcf_values *rv)
                 fprintf(o, " | %.2f | %.2f", row[k + 1], simulated_at(cp, k, row[0]) * 1e3);
             fprintf(o, " |\n");
         }
+    }
+    /* running-safety warnings of the runs made by this process (safety.h) */
+    fprintf(o, "\n");
+    if (rw_safety_summary_markdown(o, &cp->safety) < 0) {
+        rw_atomic_abort(&f);
+        return RW_ERROR(RW_EIO, "report.md: running-safety section");
     }
     return commit(&f);
 }

@@ -501,6 +501,12 @@ static void log_warnings(const rw_safety *s, int check)
     }
 }
 
+/* How bad a warning stretch is: metres without load, else value / limit. */
+static double event_severity(int check, const rw_safety_event *e)
+{
+    return check == RW_SAFETY_CONTACT_LOSS ? e->length : fabs(e->value) / e->limit;
+}
+
 int rw_safety_finish(rw_safety *s, rw_safety_summary *summary)
 {
     if (!s->p.enabled)
@@ -521,11 +527,7 @@ int rw_safety_finish(rw_safety *s, rw_safety_summary *summary)
                     continue;
                 summary->events[c] += a->n;
                 summary->length[c] += a->length;
-                double sev_old = summary->has_worst[c]
-                                     ? (c == RW_SAFETY_CONTACT_LOSS ? summary->worst[c].length
-                                                                    : fabs(summary->worst[c].value) /
-                                                                          summary->worst[c].limit)
-                                     : -INFINITY;
+                double sev_old = summary->has_worst[c] ? event_severity(c, &summary->worst[c]) : -INFINITY;
                 if (a->severity > sev_old) {
                     summary->has_worst[c] = 1;
                     summary->worst[c] = a->worst;
@@ -533,6 +535,19 @@ int rw_safety_finish(rw_safety *s, rw_safety_summary *summary)
             }
     }
     return 0;
+}
+
+void rw_safety_summary_merge(rw_safety_summary *dst, const rw_safety_summary *src)
+{
+    for (int c = 0; c < RW_SAFETY_NCHECKS; c++) {
+        dst->events[c] += src->events[c];
+        dst->length[c] += src->length[c];
+        if (src->has_worst[c] &&
+            (!dst->has_worst[c] || event_severity(c, &src->worst[c]) > event_severity(c, &dst->worst[c]))) {
+            dst->has_worst[c] = 1;
+            dst->worst[c] = src->worst[c];
+        }
+    }
 }
 
 size_t rw_safety_warnings(const rw_safety *s, int check)

@@ -91,6 +91,16 @@ for x, y in zip(a["steps"], b["steps"]):
     for q in ("Hb", "Lbe", "Qr"):
         assert x["wheels"]["leading_left"][q] == y["wheels"]["leading_left"][q], q
 print("resume ok")
+for x, y in zip(a["steps"], b["steps"]):
+    for w in x["wheels"]:
+        for k in ("surface_ratchetting_share", "fi_surf_max", "p0_sigma_y_max"):
+            assert x["wheels"][w][k] == y["wheels"][w][k], (w, k)
+            assert x["wheels"][w][k] is not None
+    assert x["rail_rcf"] == y["rail_rcf"]
+print("rcf resume ok")
 PY
+for f in steps/r01_w01/rcf_indices.csv steps/r01_w02/rcf_indices.csv steps/r01_w02/shakedown_map.csv; do
+    cmp "$tmp/a/$f" "$tmp/b/$f" || fail "differs after resume: $f"
+done
 [ $fails -eq 0 ] && echo "campaign: all checks passed"
 exit $fails

@@ -42,6 +42,9 @@ check "two configs" 1 "$rw" a.yaml b.yaml
 check "--set without =" 1 "$rw" --check "$fix/case_good.yaml" --set name
 has "--set without =" "no '='"
 check "--threads 0" 1 "$rw" --threads 0 "$fix/case_good.yaml"
+check "-j1 --check" 0 "$rw" -j1 --check config/florence_tram.yaml
+check "-j0" 1 "$rw" -j0 "$fix/case_good.yaml"
+has "-j0 message" "whole number from 1 to 4096"
 check "misspelt command" 1 "$rw" contcat
 has "misspelt command" "did you mean 'contact'?"
 
