@@ -73,7 +73,8 @@ check "Y/Q over 0.9 x Nadal (margin), window 5 m" 3 "$rw" "${short[@]}" "${climb
 has "Y/Q margin" "> 0.90 x Nadal limit 0.79 = 0.71 (flange angle 77.0 deg, mu 0.80) over 5.0 m at s = "
 
 # ---------------------------------------------------------------- geometry table
-check "wheelset beyond the geometry table" 3 "$rw" "${short[@]}" --set dynamics.y_range=1 --out "$tmp/yr" "$case"
+check "wheelset beyond the geometry table" 3 "$rw" "${short[@]}" --set dynamics.y_range=1 \
+    --set safety.excursion.action=fault --out "$tmp/yr" "$case"
 has "excursion fault" "lateral excursion: the wheelset of wheel "
 has "excursion fault" "beyond the contact-geometry table (dynamics.y_range 1.0 mm) over 0.5 m at s = "
 has "excursion fault" "rail step 1, wheel step 1"
