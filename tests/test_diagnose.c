@@ -5,6 +5,7 @@
 #include "rw_test_support.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -205,7 +206,7 @@ static void test_catalogue(void **state)
         assert_non_null(e->trend);
         assert_non_null(e->quantity);
     }
-    assert_true(avail >= 7);
+    assert_true(avail >= 10);
     assert_null(rw_effects_find("no_such_effect"));
 
     rw_case c;
@@ -227,7 +228,6 @@ static void test_catalogue(void **state)
     assert_int_equal(o.n, 1);
     assert_string_equal(o.path[0], "line.mu_flange");
     assert_int_equal(rw_effect_state(rw_effects_find("rail_wear_evolution"), &c, NULL, 0), -1); /* one rail step */
-    assert_int_equal(rw_effect_state(rw_effects_find("track_flexibility"), &c, NULL, 0), -1);
     assert_close(rw_effect_base_value(rw_effects_find("friction_level"), &c), 0.4, 0, 1e-12);
     /* overrides apply: the case loads with them */
     memset(&o, 0, sizeof o);
@@ -246,6 +246,138 @@ static void test_catalogue(void **state)
     rw_case_free(&c);
 }
 
+/* Overrides of an effect as --set entries, and the case loaded with them. */
+static int load_with(rw_case *out, const rw_effect_overrides *o)
+{
+    rw_cfg_override ov[RW_EFFECT_MAX_OVERRIDES];
+    for (size_t i = 0; i < o->n; i++) {
+        ov[i].path = o->path[i];
+        ov[i].value = o->value[i];
+    }
+    memset(out, 0, sizeof *out);
+    return rw_case_load("config/ci/diagnose_base.yaml", ov, o->n, out);
+}
+
+static void test_catalogue_thermal_track(void **state)
+{
+    (void)state;
+    const rw_effect *tb = rw_effects_find("tread_brake_heating");
+    const rw_effect *tf = rw_effects_find("track_flexibility");
+    const rw_effect *ti = rw_effects_find("track_irregularities");
+    assert_non_null(tb);
+    assert_non_null(tf);
+    assert_non_null(ti);
+    /* real entries: a parameter with a range and a signature */
+    assert_int_equal(tb->kind, RW_EFFECT_CONTINUOUS);
+    assert_int_equal(tf->kind, RW_EFFECT_CONTINUOUS);
+    assert_int_equal(ti->kind, RW_EFFECT_CONTINUOUS);
+    assert_string_equal(tb->param, "thermal.initial");
+    assert_string_equal(tb->unit, "degC");
+    assert_close(tb->lo, 30, 0, 0);
+    assert_close(tb->hi, 400, 0, 0);
+    assert_string_equal(tf->param, "track.pad.k_vertical");
+    assert_string_equal(tf->unit, "MN/m");
+    /* the range spans the railpads of 002 Table 3 above 1.5 MN/m and the Zhai ballasted pad (65 MN/m) */
+    assert_true(tf->lo <= 7.5 && tf->hi >= 65);
+    assert_string_equal(ti->param, "irregularity.scale");
+    /* the German high-disturbance spectrum is sqrt(1.080e-6 / 4.032e-7) = 1.64 times the low one in amplitude */
+    assert_true(ti->lo < 1.0 && ti->hi > sqrt(1.080e-6 / 4.032e-7));
+    const rw_effect *list[3] = {tb, tf, ti};
+    for (int i = 0; i < 3; i++) {
+        assert_true(list[i]->lo < list[i]->hi);
+        assert_true(strlen(list[i]->zone) > 0 && strlen(list[i]->trend) > 1 && strlen(list[i]->quantity) > 1);
+    }
+
+    rw_case c;
+    memset(&c, 0, sizeof c);
+    if (rw_case_load("config/ci/diagnose_base.yaml", NULL, 0, &c) < 0)
+        skip();
+    rw_effect_overrides o;
+    rw_case c2;
+
+    /* tread-brake heating: thermal off in the base, on with the rim temperature after */
+    assert_int_equal(rw_effect_state(tb, &c, NULL, 0), 0);
+    assert_close(rw_effect_base_value(tb, &c), c.thermal.initial, 0, 0);
+    memset(&o, 0, sizeof o);
+    assert_int_equal(rw_effect_overrides_for(&o, tb, &c, 500.0), RW_EINPUT);
+    assert_int_equal(rw_effect_overrides_for(&o, tb, &c, 20.0), RW_EINPUT);
+    assert_int_equal(rw_effect_overrides_for(&o, tb, &c, 250.0), 0);
+    assert_int_equal(o.n, 2);
+    assert_string_equal(o.path[0], "thermal.enabled");
+    assert_string_equal(o.value[0], "true");
+    assert_string_equal(o.path[1], "thermal.initial");
+    assert_string_equal(o.value[1], "250");
+    assert_int_equal(load_with(&c2, &o), 0);
+    assert_int_equal(c2.thermal.enabled, 1);
+    assert_close(c2.thermal.initial, 250.0, 0, 1e-12);
+    char why[256];
+    assert_int_equal(rw_effect_state(tb, &c2, why, sizeof why), 1);
+    assert_non_null(strstr(why, "thermal.enabled"));
+    rw_case_free(&c2);
+
+    /* track flexibility: rigid base -> ballasted FE track with the pad stiffness; the
+       lateral pad follows in the ratio of the case's pads (SI: MN/m x 1e6) */
+    assert_int_equal(c.track.model, RW_TRACK_RIGID);
+    assert_int_equal(rw_effect_state(tf, &c, NULL, 0), 0);
+    double kv0 = c.track.pad.k_vert, kl0 = c.track.pad.k_lat;
+    assert_true(isinf(rw_effect_base_value(tf, &c)));
+    memset(&o, 0, sizeof o);
+    assert_int_equal(rw_effect_overrides_for(&o, tf, &c, 1.5), RW_EINPUT);
+    assert_int_equal(rw_effect_overrides_for(&o, tf, &c, 15.0), 0);
+    assert_int_equal(o.n, 3);
+    assert_string_equal(o.path[0], "track.model");
+    assert_string_equal(o.value[0], "fe_ballasted");
+    assert_string_equal(o.path[1], "track.pad.k_vertical");
+    assert_string_equal(o.value[1], "15");
+    assert_string_equal(o.path[2], "track.pad.k_lateral");
+    assert_int_equal(load_with(&c2, &o), 0);
+    assert_int_equal(c2.track.model, RW_TRACK_FE_BALLASTED);
+    assert_close(c2.track.pad.k_vert, 15e6, 1e-12, 0);
+    assert_close(c2.track.pad.k_lat, kl0 * 15e6 / kv0, 1e-5, 0);
+    assert_close(rw_effect_base_value(tf, &c2), 15.0, 1e-12, 0);
+    assert_int_equal(rw_effect_state(tf, &c2, why, sizeof why), 1);
+    assert_non_null(strstr(why, "fe_ballasted"));
+    rw_case_free(&c2);
+
+    /* the schema walk the irregularity entry relies on: known mounts of the case schema */
+    char sec[128];
+    size_t off = 1;
+    assert_int_equal(rw_effects_schema_section(&rw_case_schema, &rw_thermal_schema, sec, sizeof sec, &off), 1);
+    assert_string_equal(sec, "thermal");
+    assert_int_equal(off, offsetof(rw_case, thermal));
+    assert_int_equal(rw_effects_schema_section(&rw_case_schema, &rw_track_schema, sec, sizeof sec, &off), 1);
+    assert_string_equal(sec, "track");
+    assert_int_equal(off, offsetof(rw_case, track));
+    assert_int_equal(rw_effects_schema_section(&rw_case_schema, &rw_brake_block_schema, sec, sizeof sec, &off), 1);
+    assert_string_equal(sec, "thermal.block");
+    assert_int_equal(off, offsetof(rw_case, thermal) + offsetof(rw_thermal_params, block));
+    assert_int_equal(rw_effects_schema_section(&rw_track_schema, &rw_case_schema, sec, sizeof sec, &off), 0);
+    assert_string_equal(sec, "");
+    assert_int_equal(off, 0);
+
+    /* irregularities: a candidate only where the case schema carries an irregularity section */
+    int st = rw_effect_state(ti, &c, why, sizeof why);
+    memset(&o, 0, sizeof o);
+    int orc = rw_effect_overrides_for(&o, ti, &c, 1.5);
+    if (st < 0) {
+        assert_string_equal(why, ti->reason);
+        assert_int_equal(orc, RW_EINPUT);
+    } else {
+        assert_int_equal(st, 0);
+        assert_int_equal(orc, 0);
+        assert_int_equal(o.n, 3);
+        assert_non_null(strstr(o.path[0], ".type"));
+        assert_string_equal(o.value[0], "psd");
+        assert_non_null(strstr(o.path[2], ".scale"));
+        assert_string_equal(o.value[2], "1.5");
+        assert_int_equal(load_with(&c2, &o), 0);
+        assert_int_equal(rw_effect_state(ti, &c2, NULL, 0), 1);
+        assert_close(rw_effect_base_value(ti, &c2), 1.5, 1e-12, 0);
+        rw_case_free(&c2);
+    }
+    rw_case_free(&c);
+}
+
 static void test_synth_parse(void **state)
 {
     (void)state;
@@ -259,7 +391,12 @@ static void test_synth_parse(void **state)
     assert_int_equal(rw_synth_parse_effect("friction_level=0.9", &e, &v), RW_EINPUT);
     assert_int_equal(rw_synth_parse_effect("friction_level", &e, &v), RW_EINPUT);
     assert_int_equal(rw_synth_parse_effect("friction_level=x", &e, &v), RW_EINPUT);
-    assert_int_equal(rw_synth_parse_effect("track_flexibility=1", &e, &v), RW_EINPUT);
+    assert_int_equal(rw_synth_parse_effect("track_flexibility=1", &e, &v), RW_EINPUT); /* below 5 MN/m */
+    assert_int_equal(rw_synth_parse_effect("track_flexibility=20", &e, &v), 0);
+    assert_close(v, 20.0, 0, 0);
+    assert_int_equal(rw_synth_parse_effect("tread_brake_heating=300", &e, &v), 0);
+    assert_string_equal(e->name, "tread_brake_heating");
+    assert_int_equal(rw_synth_parse_effect("tread_brake_heating", &e, &v), RW_EINPUT);
     assert_int_equal(rw_synth_parse_effect("nope=1", &e, &v), RW_EINPUT);
     assert_non_null(strstr(rw_error_message(), "known:"));
     assert_int_equal(rw_synth_parse_effect("rail_wear_evolution", &e, &v), 0);
@@ -276,6 +413,7 @@ int main(void)
         cmocka_unit_test(test_signature_pick),
         cmocka_unit_test(test_information_criteria),
         cmocka_unit_test(test_catalogue),
+        cmocka_unit_test(test_catalogue_thermal_track),
         cmocka_unit_test(test_synth_parse),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,6 +16,7 @@
 #include "railwear/material.h"
 #include "railwear/safety.h"
 #include "railwear/thermal.h"
+#include "railwear/irregularity.h"
 #include "railwear/track.h"
 #include "railwear/update.h"
 #include "railwear/vehicle.h"
@@ -78,6 +79,7 @@ typedef struct rw_case {
     char *measured;           /* optional CSV of measured reference dimensions */
     char *source_path;        /* the case file as given */
     rw_safety_params safety;  /* running-safety checks of every dynamics run (safety.h) */
+    rw_irregularity_params irregularity; /* rail irregularities for the vertical model (none by default) */
 } rw_case;
 
 extern const rw_cfg_schema rw_case_schema;

@@ -169,6 +169,24 @@ double rw_dynamics_wheel_work(const rw_dynamics *dyn, int wheel);
 
 const rw_dyn_stats *rw_dynamics_stats(const rw_dynamics *dyn);
 
+/* Dynamic wheel loads (vertical–lateral decoupling, vertical.h): the quasi-static
+ * load of wheel `wheel` (2 * pair + side) at wheel position x (m along the line) is
+ * multiplied by fn(ctx, wheel, x) (negative values count as 0).  fn must be
+ * thread-safe and must not allocate.  ctx_free (may be NULL) is called on ctx when
+ * the integrator is freed or the ratio replaced: the integrator then owns ctx.
+ * fn NULL: quasi-static loads (the default). */
+typedef double (*rw_dyn_load_ratio_fn)(void *ctx, int wheel, double x);
+int rw_dynamics_set_load_ratio(rw_dynamics *dyn, rw_dyn_load_ratio_fn fn, void *ctx, void (*ctx_free)(void *));
+/* Called with the ratio's ctx at the start of every rw_dynamics_run, before the
+ * integration (e.g. rw_vertical_prepare: the vertical run on first use); < 0 stops
+ * the run with that code.  NULL: none. */
+int rw_dynamics_set_load_ratio_prepare(rw_dynamics *dyn, int (*prepare)(void *ctx));
+
+/* Replace the lateral rail-head compliance k_rail (N/m, > 0) and c_rail (N s/m, > 0)
+ * of the options after construction (e.g. in series with a track model's lateral
+ * stiffness).  RW_EINPUT when the integrator was built with rigid rails (k_rail 0). */
+int rw_dynamics_set_rail_compliance(rw_dynamics *dyn, double k_rail, double c_rail);
+
 /* Names of the available steppers, NULL-terminated. */
 extern const char *const rw_dyn_stepper_names[];
 

@@ -58,4 +58,12 @@ int rw_effect_state(const rw_effect *e, const rw_case *c, char *why, size_t why_
  * unavailable. */
 int rw_effect_overrides_for(rw_effect_overrides *out, const rw_effect *e, const rw_case *c, double value);
 
+/* Where the schema `root` mounts a section of schema `target` (depth first, nested
+ * sections only, not lists): 1 with its dotted key path ("thermal", "track.pad") in
+ * path[n] and its byte offset in the root struct, 0 when it has none (path "").
+ * The irregularity entry finds its keys in rw_case_schema this way, so that it acts
+ * as soon as the case carries a section of rw_irregularity_schema. */
+int rw_effects_schema_section(const rw_cfg_schema *root, const rw_cfg_schema *target, char *path, size_t n,
+                              size_t *out_offset);
+
 #endif

@@ -5,6 +5,9 @@
 
 #include "railwear/effects.h"
 #include "railwear/error.h"
+#include "railwear/irregularity.h"
+#include "railwear/thermal.h"
+#include "railwear/track.h"
 #include "railwear/wearlaw.h"
 
 enum {
@@ -71,20 +74,34 @@ static const rw_effect catalogue[E_COUNT] = {
         .quantity = "every quantity of the later rail steps",
         .reason = "the campaign has one rail step (campaign.rail_steps = 1): the rail update never acts"},
     [E_TRACK_FLEX] = {
-        .name = "track_flexibility", .title = "track flexibility (railpad stiffness)", .kind = RW_EFFECT_UNAVAILABLE,
-        .param = "track", .unit = "", .zone = "tread and flange", .trend = "-", .quantity = "-",
-        .reason = "the wear campaign runs the vehicle on a rigid track; the case's track section is not coupled "
-                  "into the campaign loop"},
+        .name = "track_flexibility", .title = "track flexibility: vehicle on a finite-element track, railpad stiffness "
+                                              "(002 §2.2, Table 3)",
+        .kind = RW_EFFECT_CONTINUOUS, .param = "track.pad.k_vertical", .unit = "MN/m", .lo = 5, .hi = 150,
+        .paths = "track.model = fe_ballasted, track.pad.k_vertical, track.pad.k_lateral (scaled by the same factor)",
+        .zone = "tread and flange (where the dynamic wheel load moves the contact)",
+        .trend = "wear rate changes from the first step on; softer pads: lower dynamic loads, slower and less "
+                 "concentrated wear",
+        .quantity = "max wear depth, tread and flange-root wear, Qr",
+        .reason = "the case already runs on a flexible track (track.model is not rigid)"},
     [E_IRREGULARITY] = {
-        .name = "track_irregularities", .title = "track irregularities", .kind = RW_EFFECT_UNAVAILABLE,
-        .param = "-", .unit = "", .zone = "tread", .trend = "-", .quantity = "-",
-        .reason = "irregularity spectra exist (irregularity.h) but the campaign dynamics has no case key that "
-                  "feeds them in"},
+        .name = "track_irregularities", .title = "track irregularities: random rails of the German spectra, amplitude "
+                                                 "scale (003 §4)",
+        .kind = RW_EFFECT_CONTINUOUS, .param = "irregularity.scale", .unit = "", .lo = 0.25, .hi = 3.0,
+        .paths = "<irregularity section>.type = psd, .spectrum = german_low, .scale (amplitude factor; german_high "
+                 "is about 1.64)",
+        .zone = "tread and flange alike", .trend = "wear rate raised from the first step on (003 §4: +20-30 %)",
+        .quantity = "max wear depth and every reference dimension, tread wear first",
+        .reason = "the case schema has no irregularity section yet (no case key feeds irregularity.h into the "
+                  "campaign dynamics)"},
     [E_TREAD_BRAKE] = {
-        .name = "tread_brake_heating", .title = "tread-brake heating", .kind = RW_EFFECT_UNAVAILABLE,
-        .param = "-", .unit = "", .zone = "tread", .trend = "-", .quantity = "-",
-        .reason = "the tread-brake heating model (thermal.h) is not part of the case or the campaign loop, so no "
-                  "override reaches it"},
+        .name = "tread_brake_heating", .title = "tread-brake heating: hot tread softens the steel, G(T) (001 §3.3-4.2)",
+        .kind = RW_EFFECT_CONTINUOUS, .param = "thermal.initial", .unit = "degC", .lo = 30, .hi = 400,
+        .paths = "thermal.enabled = true, thermal.initial (rim temperature the wheel brings into the run from the "
+                 "braking before it)",
+        .zone = "tread first (braked tread band), flange with it",
+        .trend = "wear rate rises from the first step on above about 100 degC (E(T) of EN 1993-1-2), more where "
+                 "the creepage is high",
+        .quantity = "max wear depth, tread wear, Qr"},
 };
 
 size_t rw_effects_count(void)
@@ -124,6 +141,53 @@ static double material_hr(const rw_case *c)
     return 1.0;
 }
 
+static int find_section(const rw_cfg_schema *s, const rw_cfg_schema *target, int depth, char *path, size_t n,
+                        size_t base, size_t *out_offset)
+{
+    if (depth > 4)
+        return 0;
+    size_t len = strlen(path);
+    for (size_t i = 0; i < s->nkeys; i++) {
+        const rw_cfg_key *k = &s->keys[i];
+        if (k->type != RW_CFG_SECTION || !k->sub)
+            continue;
+        snprintf(path + len, n - len, "%s%s", len ? "." : "", k->name);
+        if (k->sub == target) {
+            *out_offset = base + k->offset;
+            return 1;
+        }
+        if (find_section(k->sub, target, depth + 1, path, n, base + k->offset, out_offset))
+            return 1;
+        path[len] = '\0';
+    }
+    return 0;
+}
+
+int rw_effects_schema_section(const rw_cfg_schema *root, const rw_cfg_schema *target, char *path, size_t n,
+                              size_t *out_offset)
+{
+    size_t off = 0;
+    if (!path || n == 0)
+        return 0;
+    path[0] = '\0';
+    int found = root && target && find_section(root, target, 0, path, n, 0, &off);
+    if (!found)
+        path[0] = '\0';
+    if (out_offset)
+        *out_offset = found ? off : 0;
+    return found;
+}
+
+/* The irregularity section of a case: its path (e.g. "irregularity") and its
+ * parameters in c, or NULL when the case schema has none. */
+static const rw_irregularity_params *case_irregularity(const rw_case *c, char *path, size_t n)
+{
+    size_t off = 0;
+    if (!rw_effects_schema_section(&rw_case_schema, &rw_irregularity_schema, path, n, &off))
+        return NULL;
+    return (const rw_irregularity_params *)(const void *)((const char *)c + off);
+}
+
 double rw_effect_base_value(const rw_effect *e, const rw_case *c)
 {
     switch (index_of(e)) {
@@ -139,6 +203,14 @@ double rw_effect_base_value(const rw_effect *e, const rw_case *c)
     case E_HARDNESS: return material_hr(c);
     case E_TRACTION: return c->line.speed.acceleration;
     case E_RAIL_EVOLUTION: return c->campaign.update_rail ? 1.0 : 0.0;
+    case E_TRACK_FLEX: /* MN/m, as the parameter; a rigid track is an infinitely stiff one */
+        return c->track.model == RW_TRACK_RIGID ? INFINITY : c->track.pad.k_vert / 1e6;
+    case E_IRREGULARITY: {
+        char path[128];
+        const rw_irregularity_params *ip = case_irregularity(c, path, sizeof path);
+        return ip && ip->type != RW_IRR_NONE ? ip->scale : 0.0;
+    }
+    case E_TREAD_BRAKE: return c->thermal.initial;
     default: return NAN;
     }
 }
@@ -197,6 +269,37 @@ int rw_effect_state(const rw_effect *e, const rw_case *c, char *why, size_t why_
         if (c->campaign.rail_steps < 2) {
             say(why, why_size, e->reason);
             return -1;
+        }
+        return 0;
+    case E_TRACK_FLEX:
+        if (c->track.model != RW_TRACK_RIGID) {
+            char msg[160];
+            snprintf(msg, sizeof msg, "the case already runs on a flexible track (track.model = %s)",
+                     rw_track_model_names[c->track.model]);
+            say(why, why_size, msg);
+            return 1;
+        }
+        return 0;
+    case E_IRREGULARITY: {
+        char path[128];
+        const rw_irregularity_params *ip = case_irregularity(c, path, sizeof path);
+        if (!ip) {
+            say(why, why_size, e->reason);
+            return -1;
+        }
+        if (ip->type != RW_IRR_NONE) {
+            char msg[200];
+            snprintf(msg, sizeof msg, "the rails already have irregularities (%s.type = %s)", path,
+                     rw_irregularity_type_names[ip->type]);
+            say(why, why_size, msg);
+            return 1;
+        }
+        return 0;
+    }
+    case E_TREAD_BRAKE:
+        if (c->thermal.enabled) {
+            say(why, why_size, "the tread temperature model is already on (thermal.enabled)");
+            return 1;
         }
         return 0;
     default:
@@ -272,6 +375,31 @@ int rw_effect_overrides_for(rw_effect_overrides *out, const rw_effect *e, const 
     }
     case E_RAIL_EVOLUTION:
         return add_str(out, "campaign.update_rail", "true");
+    case E_TRACK_FLEX: {
+        /* the ballasted FE track of the case's track section (its defaults: Zhai); the
+           lateral pad stiffness follows the vertical one, as 002 Table 3 pairs them */
+        double kv0 = c->track.pad.k_vert, f = kv0 > 0 ? value * 1e6 / kv0 : 1.0;
+        if (c->track.model == RW_TRACK_RIGID)
+            RW_CHECK(add_str(out, "track.model", "fe_ballasted"));
+        RW_CHECK(add(out, "track.pad.k_vertical", "%.6g", value));
+        return add(out, "track.pad.k_lateral", "%.6g", c->track.pad.k_lat * f / 1e6);
+    }
+    case E_IRREGULARITY: {
+        char sec[64];
+        if (!case_irregularity(c, sec, sizeof sec))
+            return RW_ERROR(RW_EINPUT, "effect '%s': %s", e->name, e->reason);
+        snprintf(path, sizeof path, "%s.type", sec);
+        RW_CHECK(add_str(out, path, "psd"));
+        snprintf(path, sizeof path, "%s.spectrum", sec);
+        RW_CHECK(add_str(out, path, "german_low"));
+        snprintf(path, sizeof path, "%s.scale", sec);
+        return add(out, path, "%.6g", value);
+    }
+    case E_TREAD_BRAKE:
+        /* block heat of the braking phases and rolling-contact heat on a rim that starts
+           the run at `value` (001 §3.3); softening through E(T), G(T) (001 §4.2) */
+        RW_CHECK(add_str(out, "thermal.enabled", "true"));
+        return add(out, "thermal.initial", "%.6g", value);
     default:
         return RW_ERROR(RW_EINTERNAL, "effect '%s' has no overrides", e->name);
     }

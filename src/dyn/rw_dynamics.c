@@ -106,6 +106,11 @@ struct rw_dynamics {
     int ncolour;
     int *rows_start, *rows;          /* CSR: rows affected by column j */
     double last_t;                   /* time of the state in y */
+    /* dynamic wheel-load ratio (vertical.h), NULL: quasi-static loads */
+    rw_dyn_load_ratio_fn ratio_fn;
+    void *ratio_ctx;
+    void (*ratio_free)(void *);
+    int (*ratio_prepare)(void *);
 };
 
 /* ---- options schema -------------------------------------------------------------------- */
@@ -369,6 +374,8 @@ void rw_dynamics_free(rw_dynamics *d)
     free(d->colour);
     free(d->rows_start);
     free(d->rows);
+    if (d->ratio_free && d->ratio_ctx)
+        d->ratio_free(d->ratio_ctx);
     free(d);
 }
 
@@ -647,6 +654,33 @@ double rw_dynamics_wheel_work(const rw_dynamics *d, int wheel)
 
 const rw_dyn_stats *rw_dynamics_stats(const rw_dynamics *d) { return &d->stats; }
 
+int rw_dynamics_set_load_ratio(rw_dynamics *d, rw_dyn_load_ratio_fn fn, void *ctx, void (*ctx_free)(void *))
+{
+    if (d->ratio_free && d->ratio_ctx && d->ratio_ctx != ctx)
+        d->ratio_free(d->ratio_ctx);
+    d->ratio_fn = fn;
+    d->ratio_ctx = ctx;
+    d->ratio_free = ctx_free;
+    return 0;
+}
+
+int rw_dynamics_set_load_ratio_prepare(rw_dynamics *d, int (*prepare)(void *ctx))
+{
+    d->ratio_prepare = prepare;
+    return 0;
+}
+
+int rw_dynamics_set_rail_compliance(rw_dynamics *d, double k_rail, double c_rail)
+{
+    if (d->rail0 < 0)
+        return RW_ERROR(RW_EINPUT, "dynamics: built with rigid rails (k_rail = 0)");
+    if (!(k_rail > 0) || !(c_rail > 0) || !isfinite(k_rail) || !isfinite(c_rail))
+        return RW_ERROR(RW_EINPUT, "dynamics: rail compliance %g N/m, %g N s/m must be positive", k_rail, c_rail);
+    d->opt.k_rail = k_rail;
+    d->opt.c_rail = c_rail;
+    return 0;
+}
+
 /* ---- wheel–rail forces ---------------------------------------------------------------- */
 
 static void track_at(const rw_dynamics *d, double t, track_ctx *c)
@@ -912,6 +946,12 @@ static int eval_pair(const rw_dynamics *d, size_t k, const track_ctx *tc, const 
     double Q[2] = {0.5 * P - dQ, 0.5 * P + dQ};
     for (int s = 0; s < 2; s++)
         if (Q[s] < 0.02 * P) Q[s] = 0.02 * P;
+    if (d->ratio_fn)
+        for (int s = 0; s < 2; s++) {
+            /* vertical–lateral decoupling: the dynamic load of the vertical model */
+            double rq = d->ratio_fn(d->ratio_ctx, 2 * (int)k + s, sp);
+            Q[s] *= rq > 0 ? rq : 0.0;
+        }
     o->Q[0] = Q[0];
     o->Q[1] = Q[1];
     /* flange-tip running over crossings (004 §5.1) */
@@ -1244,6 +1284,8 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
     for (size_t k = 0; k < d->np; k++)
         if (!d->pairs[k].fn)
             return RW_ERROR(RW_EINPUT, "dynamics: wheel pair %zu has no contact geometry", k);
+    if (d->ratio_fn && d->ratio_prepare)
+        RW_CHECK(d->ratio_prepare(d->ratio_ctx));
     rw_error_init_gsl();
     double L = rw_line_length(d->line);
     double s0 = d->opt.s_start, s1 = d->opt.s_end > 0 ? d->opt.s_end : L;

@@ -28,6 +28,7 @@
 #include <string.h>
 
 #include "railwear/dynamics.h"
+#include "railwear/vertical.h"
 #include "railwear/error.h"
 #include "railwear/fsutil.h"
 #include "railwear/json.h"
@@ -192,6 +193,35 @@ static int refresh_geometry(rw_campaign *cp)
         }
         RW_CHECK(rw_dynamics_new(&cp->seg_dyn[k], cp->veh, cp->line, NULL, &o));
         rw_dynamics *dyn = cp->seg_dyn[k];
+        /* ---- dynamic wheel loads on a flexible track or irregular rails (vertical.h,
+         * docs/dynamics.md): vertical-lateral decoupling: the vertical model runs over
+         * this segment's range before the lateral run, once per campaign (it does not
+         * depend on the profiles); the campaign owns it, the integrator scales its loads */
+        if (rw_vertical_needed(&cp->c->track, &cp->c->irregularity)) {
+            if (!cp->seg_vert[k]) {
+                size_t nvw = 2 * cp->veh->npairs;
+                rw_vertical_wheel *vw = malloc(nvw * sizeof *vw);
+                rw_vertical *vm = NULL;
+                double vs0 = o.s_start, vs1 = o.s_end > 0 ? o.s_end : cp->line_length;
+                int vrc = vw ? rw_vertical_wheels_from_vehicle(vw, cp->veh, NULL)
+                             : RW_ERROR(RW_ENOMEM, "out of memory");
+                if (vrc >= 0)
+                    vrc = rw_vertical_new(&vm, vw, nvw, &cp->c->track, &cp->c->irregularity, NULL);
+                free(vw);
+                if (vrc >= 0)
+                    vrc = rw_vertical_defer_line(vm, cp->line, vs0, vs1);
+                if (vrc < 0) {
+                    rw_vertical_free(vm);
+                    rw_error_prefix("vertical track model: ");
+                    return vrc;
+                }
+                cp->seg_vert[k] = vm;
+            }
+            RW_CHECK(rw_dynamics_set_load_ratio(dyn, rw_vertical_ratio_fn, cp->seg_vert[k], NULL));
+            /* the vertical run happens when an integrator first runs (on its thread) */
+            RW_CHECK(rw_dynamics_set_load_ratio_prepare(dyn, rw_vertical_prepare));
+        }
+        /* ---- end of the dynamic wheel loads ---- */
         for (size_t p = 0; p < cp->npairs; p++) {
             RW_CHECK(rw_dynamics_set_geometry(dyn, p, cp->table[p]));
             for (int side = 0; side < 2; side++) {
@@ -215,8 +245,9 @@ static int segment_bounds(rw_campaign *cp)
     int n = cp->c->dynamics.segments > 1 ? cp->c->dynamics.segments : 1;
     cp->nseg = n;
     cp->seg_dyn = calloc((size_t)n, sizeof *cp->seg_dyn);
+    cp->seg_vert = calloc((size_t)n, sizeof *cp->seg_vert);
     cp->seg_bounds = calloc((size_t)n + 1, sizeof *cp->seg_bounds);
-    if (!cp->seg_dyn || !cp->seg_bounds)
+    if (!cp->seg_dyn || !cp->seg_vert || !cp->seg_bounds)
         return RW_ERROR(RW_ENOMEM, "out of memory");
     double s0 = 0, s1 = cp->line_length;
     cp->seg_bounds[0] = s0;
@@ -437,9 +468,13 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
 
 static void campaign_free(rw_campaign *cp)
 {
-    for (int k = 0; k < cp->nseg; k++)
+    for (int k = 0; k < cp->nseg; k++) {
         rw_dynamics_free(cp->seg_dyn[k]);
+        if (cp->seg_vert)
+            rw_vertical_free(cp->seg_vert[k]);
+    }
     free(cp->seg_dyn);
+    free(cp->seg_vert);
     free(cp->seg_bounds);
     for (size_t p = 0; p < cp->npairs; p++) {
         if (cp->table)

@@ -73,6 +73,7 @@ typedef struct rw_campaign {
     rw_dynamics *dyn;          /* the run's integrator (segment 1 when the run is cut) */
     int nseg;                  /* dynamics.segments: independent runs along the line */
     rw_dynamics **seg_dyn;     /* nseg integrators (seg_dyn[0] == dyn) */
+    struct rw_vertical **seg_vert; /* per segment: dynamic wheel loads (vertical.h), or NULL */
     double *seg_bounds;        /* nseg + 1 positions along the line, m */
     rw_thermal *thermal;       /* tread temperature model, or NULL */
     rw_safety_summary safety;  /* running-safety warnings of the runs of this process */

@@ -143,6 +143,9 @@ static const rw_cfg_key case_keys[] = {
      .help = "re-profiling limits (EN 15313 mainline defaults; tram limits to be configured)"},
     {.name = "measured", .type = RW_CFG_PATH, .offset = offsetof(rw_case, measured),
      .help = "CSV of measured reference dimensions vs mileage (compared in the report)"},
+    {.name = "irregularity", .type = RW_CFG_SECTION, .flags = RW_CFG_OPTIONAL, .offset = offsetof(rw_case, irregularity),
+     .sub = &rw_irregularity_schema,
+     .help = "vertical rail irregularities (sine, PSD, measured file) exciting the dynamic wheel loads; absent: smooth rails"},
     {.name = "safety", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, safety), .sub = &rw_safety_schema,
      .help = "running-safety checks: Y/Q vs Nadal, loss of contact, lateral excursion, NaN (docs/reliability.md)"},
 };

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The discrepancy workflow end to end on the CI case config/ci/diagnose_base.yaml:
-# for five effects of the catalogue, data synthesised with the effect hidden
+# for six effects of the catalogue, data synthesised with the effect hidden
 # (railwear synth, noise 5 um, fixed seeds); railwear diagnose on the base case must
 # name that effect and no other and cut the RMS gap by >= 70 % or to within 1.5x the
 # noise; with no hidden effect it must name none.  Bad measured files must fail with
@@ -78,7 +78,10 @@ wait
 run_case flange_tip_running=3 5 &
 run_case hardness_ratio=1.35 6
 wait
-run_case traction_braking=2.2 7
+# tread-brake heating: the CI line's stop braking on a rim that enters at 300 degC
+run_case traction_braking=2.2 7 &
+run_case tread_brake_heating=300 9
+wait
 cat "$summary"
 grep -q 'FAIL' "$summary" && fails=$((fails + 1))
 echo "diagnose suite: $(( $(date +%s) - t_start )) s"
