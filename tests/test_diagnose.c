@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "railwear/case.h"
 #include "railwear/diagnose.h"
@@ -57,6 +58,56 @@ static void test_parse_errors(void **state)
     expect_error("mileage_km,Hb_mm,Hb_mm\n0,1,2\n", "twice");
     expect_error("0,18.8\n10,18.7\n", "no header");
     expect_error("mileage_km,Hb_mm,Qr_mm\n0,18.8,1.7\n10,,1.7\n", "bad.csv:3");
+}
+
+/* Whole measured profiles: a list of profile files reduced to reference dimensions.
+ * The Sirio wheel profile of the repository is built to 004 Table 5 at 0 km (Hb 18.83,
+ * Lbe 20.43, Qr 1.76 mm). */
+static void test_profile_list(void **state)
+{
+    (void)state;
+    char dir[512], path[700], cwd[512];
+    assert_int_equal(rw_test_mkdtemp(dir, sizeof dir), 0);
+    assert_non_null(getcwd(cwd, sizeof cwd));
+    snprintf(path, sizeof path, "%s/profiles.txt", dir);
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fprintf(fp, "# railwear-measured-profiles\n# mileage_km profile\n0 %s/data/profiles/sirio_tram_wheel.txt\n"
+                "  \n1500.5 %s/data/profiles/sirio_tram_wheel.txt\n", cwd, cwd);
+    fclose(fp);
+    rw_measured m;
+    assert_int_equal(rw_measured_load(&m, path), 0);
+    assert_int_equal(m.n, 2);
+    assert_close(m.mileage_km[1], 1500.5, 0, 1e-12);
+    assert_int_equal(m.line[1], 5);
+    assert_non_null(m.value[RW_DQ_HB]);
+    assert_close(m.value[RW_DQ_HB][0], 18.83, 0, 0.02);
+    assert_close(m.value[RW_DQ_LBE][0], 20.43, 0, 0.02);
+    assert_close(m.value[RW_DQ_QR][1], 1.76, 0, 0.02);
+    assert_non_null(m.value[RW_DQ_SH]); /* the tram wheel also has a tape circle 70 mm from the face */
+    rw_measured_free(&m);
+
+    /* errors name the file and line */
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    fprintf(fp, "# railwear-measured-profiles\n100 %s/data/profiles/sirio_tram_wheel.txt\n50 x.txt\n", cwd);
+    fclose(fp);
+    assert_true(rw_measured_load(&m, path) < 0);
+    assert_non_null(strstr(rw_error_message(), "profiles.txt:3: mileage 50 is below"));
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    fprintf(fp, "# railwear-measured-profiles\n0 missing_profile.txt\n");
+    fclose(fp);
+    assert_true(rw_measured_load(&m, path) < 0);
+    assert_non_null(strstr(rw_error_message(), "profiles.txt:2: "));
+    fp = fopen(path, "w");
+    assert_non_null(fp);
+    fprintf(fp, "# railwear-measured-profiles\nzero sirio.txt\n");
+    fclose(fp);
+    assert_true(rw_measured_load(&m, path) < 0);
+    assert_non_null(strstr(rw_error_message(), "expected 'MILEAGE_KM PROFILE_FILE'"));
+    remove(path);
+    rmdir(dir);
 }
 
 static void test_write_roundtrip(void **state)
@@ -409,6 +460,7 @@ int main(void)
         cmocka_unit_test(test_parse_good),
         cmocka_unit_test(test_parse_errors),
         cmocka_unit_test(test_write_roundtrip),
+        cmocka_unit_test(test_profile_list),
         cmocka_unit_test(test_series_and_gap),
         cmocka_unit_test(test_signature_pick),
         cmocka_unit_test(test_information_criteria),

@@ -22,6 +22,8 @@
 #include "railwear/json.h"
 #include "railwear/log.h"
 #include "railwear/progress.h"
+#include "railwear/refdims.h"
+#include "railwear/profile.h"
 
 /* ---- quantities ----------------------------------------------------------------------- */
 
@@ -177,11 +179,119 @@ int rw_measured_parse(rw_measured *out, const char *text, const char *name)
     return rc;
 }
 
+/* Whole measured profiles (e.g. a MiniProf series): a list file whose first line is
+ * "# railwear-measured-profiles", then "MILEAGE_KM PROFILE_FILE" per line (the path
+ * relative to the list; '#' comments).  Each profile is reduced to the reference
+ * dimensions it defines (Hb, Lbe, Qr for a tram wheel, Sh, Sd, qR for EN 15313), which
+ * every profile of the list must give. */
+#define RW_PROFILE_LIST_MAGIC "# railwear-measured-profiles"
+
+static int measured_from_profile_list(rw_measured *out, const char *path)
+{
+    int rc = 0;
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return RW_ERROR(RW_EIO, "%s: cannot open", path);
+    char dir[1024];
+    snprintf(dir, sizeof dir, "%s", path);
+    char *slash = strrchr(dir, '/');
+    if (slash)
+        slash[1] = '\0';
+    else
+        dir[0] = '\0';
+    enum { MAXP = 256 };
+    double km[MAXP], dims[MAXP][6];
+    size_t lines[MAXP], n = 0, lineno = 0;
+    char buf[2048];
+    while (fgets(buf, sizeof buf, fp)) {
+        lineno++;
+        char *q = buf;
+        while (isspace((unsigned char)*q))
+            q++;
+        if (*q == '#' || *q == '\0')
+            continue;
+        char file[1024];
+        double m;
+        if (sscanf(q, "%lf %1023s", &m, file) != 2 || !isfinite(m) || m < 0) {
+            rc = RW_ERROR(RW_EINPUT, "%s:%zu: expected 'MILEAGE_KM PROFILE_FILE' with a mileage >= 0", path, lineno);
+            goto cleanup;
+        }
+        if (n > 0 && m < km[n - 1]) {
+            rc = RW_ERROR(RW_EINPUT, "%s:%zu: mileage %g is below the previous line's %g (lines must be in "
+                                     "mileage order)", path, lineno, m, km[n - 1]);
+            goto cleanup;
+        }
+        if (n == MAXP) {
+            rc = RW_ERROR(RW_EINPUT, "%s:%zu: more than %d profiles", path, lineno, MAXP);
+            goto cleanup;
+        }
+        char full[2100];
+        snprintf(full, sizeof full, "%s%s", file[0] == '/' ? "" : dir, file);
+        rw_profile *p = NULL;
+        rw_refdims d;
+        int r = rw_profile_load(&p, full, RW_PROFILE_WHEEL);
+        if (r == 0)
+            r = rw_refdims_compute(&d, p);
+        rw_profile_free(p);
+        if (r < 0) {
+            rw_error_prefix("%s:%zu: ", path, lineno);
+            rc = r;
+            goto cleanup;
+        }
+        double v[6] = {d.Hb, d.Lbe, d.Qr, d.Sh, d.Sd, d.qR};
+        for (int k = 0; k < 6; k++)
+            dims[n][k] = v[k] * 1e3;
+        km[n] = m;
+        lines[n] = lineno;
+        n++;
+    }
+    if (n == 0) {
+        rc = RW_ERROR(RW_EINPUT, "%s: no profiles listed", path);
+        goto cleanup;
+    }
+    /* the quantities every profile defines, in the order of rw_diagnose_quantity */
+    static const int qk[6] = {RW_DQ_HB, RW_DQ_LBE, RW_DQ_QR, RW_DQ_SH, RW_DQ_SD, RW_DQ_QRR};
+    int qs[6];
+    size_t nq = 0;
+    for (int k = 0; k < 6; k++) {
+        int all = 1;
+        for (size_t i = 0; i < n; i++)
+            all = all && isfinite(dims[i][k]);
+        if (all)
+            qs[nq++] = qk[k];
+    }
+    if (nq == 0) {
+        rc = RW_ERROR(RW_EINPUT, "%s: the profiles share no reference dimension (Hb, Lbe, Qr or Sh, Sd, qR)", path);
+        goto cleanup;
+    }
+    RW_TRY(rw_measured_alloc(out, n, qs, nq));
+    snprintf(out->name, sizeof out->name, "%s", path);
+    for (size_t i = 0; i < n; i++) {
+        out->mileage_km[i] = km[i];
+        out->line[i] = lines[i];
+        for (int k = 0; k < 6; k++)
+            if (out->value[qk[k]])
+                out->value[qk[k]][i] = dims[i][k];
+    }
+cleanup:
+    fclose(fp);
+    return rc;
+}
+
 int rw_measured_load(rw_measured *out, const char *path)
 {
     rw_csv_table t;
     memset(&t, 0, sizeof t);
     memset(out, 0, sizeof *out);
+    FILE *probe = fopen(path, "r");
+    if (probe) {
+        char first[64] = "";
+        if (!fgets(first, sizeof first, probe))
+            first[0] = '\0';
+        fclose(probe);
+        if (strncmp(first, RW_PROFILE_LIST_MAGIC, strlen(RW_PROFILE_LIST_MAGIC)) == 0)
+            return measured_from_profile_list(out, path);
+    }
     RW_CHECK(rw_csv_read(path, 2, &t));
     int rc = measured_from_table(out, &t, path);
     rw_csv_free(&t);
