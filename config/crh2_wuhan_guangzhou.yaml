@@ -28,7 +28,8 @@ update:
   sigma: 1.0
 
 campaign:
-  wheel_steps: 8
+  wheel_steps: 20         # the deepest cumulative wear grows by less than D_step per step (the
+                          # worn spot moves): 20 steps to pass 002's 0.35 mm
   wheel_step_depth: 0.1   # mm, 002 §3.1
   rail_steps: 1
   update_rail: false      # 002 studies the wheel

@@ -7,7 +7,9 @@
 # Tread-brake heating (001 §3.3-3.4, include/railwear/thermal.h): the `thermal:`
 # section below is read by rw_thermal_schema.  With it the tread temperature sets
 # G, nu (FASTSIM flexibility) and the temperature of every contact state before the
-# damage sink.  Disc braking, 001's comparison case, is the same file without it.
+# damage sink.  Disc braking, 001's comparison case, is the same file without it
+# (--set thermal.enabled=false; tools/validate.sh runs it as erri_tread_brake__disc,
+# and 001's own rail force f = mu N as erri_tread_brake__adhesion).
 #
 # Run:   ./railwear config/erri_tread_brake.yaml       (outputs in out/erri_tread_brake/)
 name: erri_tread_brake
@@ -59,3 +61,7 @@ thermal:                # tread-brake heating, rw_thermal_schema (001 §3.3-3.4)
   creep: force          # keep the dynamics' creep forces: creepages x G_in / G(T)
   block: ../data/materials/brake_block_composite.yaml
   grid: {depth: 50, h0: 0.02, ratio: 1.15, theta: 1, max_dt: 0.05}
+
+indices:
+  nonlinear: true         # critical speed by the perturbation method (001 §5.1) on every step
+  v_max: 720              # km/h (001: 97 m/s = 349 km/h for the new wheel)

@@ -43,6 +43,15 @@ campaign:
 
 dynamics:
   creep_law: she
+  segments: 2             # the line cut at the station nearest its middle: two runs on the two cores
+  y_range: 20             # mm: on worn rails the wheelsets of the R 150-180 m curves pass 14 mm
 
 indices:
   nonlinear: false
+
+safety:
+  # In the last steps of rail step 3 (rails worn 0.5 mm, wheels up to 2.8 mm) a trailing
+  # wheelset passes the 20 mm contact-geometry table for a fraction of a metre in the
+  # R 160-220 m curves; the campaign goes on with the geometry held at the table edge and
+  # report.md lists the stretches ("Running safety") instead of stopping.
+  excursion: {action: warn}

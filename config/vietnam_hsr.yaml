@@ -47,13 +47,17 @@ rail:
       archard: {k: 1e-3, hardness: 2943}
 
 campaign:
-  wheel_steps: 4
-  wheel_step_depth: 0.1   # mm: 4 steps reach the 0.2-0.4 mm range of 003
+  wheel_steps: 8
+  wheel_step_depth: 0.1   # mm per step; the deepest cumulative wear reaches 003's 0.2-0.4 mm
   rail_steps: 1
   rail_step_depth: 0.1
   update_rail: false      # 003 follows the wheel profile only
   sample_distance: 0.5    # m
-  report_wheel: leading_left
+  report_wheel: leading_right   # outer wheel of the left-hand curve: the most worn
 
 dynamics:
   creep_law: she
+
+indices:
+  nonlinear: true         # perturbation method (003 §4, 001 §5.1) on every step's profiles
+  v_max: 720              # km/h

@@ -371,6 +371,11 @@ static void test_sink_wrapper(void **state)
     assert_true(T > p.initial);
     assert_close(cap.last.G, rw_thermal_shear_modulus(210e9, 0.283, p.nu_slope, T), 1e-12, 0);
     assert_close(cap.last.nu, rw_thermal_poisson(0.283, p.nu_slope, T), 1e-12, 0);
+    /* and the wheel density for the wear law: 7850 / (1 + eps(T))^3, EN 1993-1-2 strain */
+    {
+        const double eps = 1.2e-5 * T + 0.4e-8 * T * T - 2.416e-4;
+        assert_close(cap.last.density, 7850.0 / ((1 + eps) * (1 + eps) * (1 + eps)), 1e-12, 0);
+    }
     /* creep "force": xi scaled by G(20) / G(T), here G_in = 0 -> the wheel steel at 20 degC */
     assert_close(cap.last.xi, 1e-3 * (210e9 / (2 * 1.283)) / cap.last.G, 1e-12, 0);
     /* FASTSIM flexibility L1 = 8a / (3 G C11) grows by G(20) / G(600) = 1 / 0.305852 at 600 degC */
@@ -381,6 +386,9 @@ static void test_sink_wrapper(void **state)
     rw_thermal_fill_state(th, &s600, 600);
     assert_close(s20.G, 210e9 / (2 * 1.283), 1e-12, 0);
     assert_close(s20.G / s600.G, 1.0 / 0.305852, 1e-5, 0);
+    /* wear depth = mass / rho: 2.5 % deeper at 600 degC (7850 / 7655.494) */
+    assert_close(s20.density, 7850.0, 1e-12, 0);
+    assert_close(s600.density, 7655.494, 1e-6, 0);
     /* energy of the stop, wheel 0 (line mode, independent of the thermal solution):
      * brake energy = [M V0^2 / 2 - int R(V) ds] / 8 + J V0^2 / (2 R^2) over the braking,
      * V(s)^2 = V0^2 - 2 d (s - s_b) */

@@ -118,6 +118,13 @@ static void test_hand_wear_rate(void **state)
     size_t i39 = (size_t)llround((0.039 - g.s0) / g.ds);
     assert_close(r[i39 + 10], 2.025478e-8, 1e-6, 0);
     assert_close(sum(rw_wearacc_rail_depth(acc, 1), rw_wearacc_rail_grid(acc).n), 0.0, 0, 0);
+    /* A hot wheel (the thermal sink sets the density at the tread temperature):
+     * the same mass loss is a deeper wheel wear, 7850 / 7655.494 = 1.025407 x,
+     * the rail is untouched.  A second identical push adds 4.884317e-6 * 1.025407. */
+    st.density = 7655.494;
+    assert_int_equal(rw_wearacc_push_grid(acc, &st, ws), 0);
+    assert_close(d[i49 + 5], 4.884317e-6 * (1.0 + 7850.0 / 7655.494), 1e-6, 0);
+    assert_close(r[i39 + 10], 2.0 * 2.025478e-8, 1e-6, 0);
     rw_fastsim_ws_free(ws);
     rw_wearacc_free(acc);
 }

@@ -1,27 +1,133 @@
 #!/usr/bin/env bash
 # Rerun every validation case and regenerate docs/validation.md.
 # Usage: tools/validate.sh [case ...]   (default: every case listed below that exists)
+#
+# Each case runs its config file as it stands (out/validation/<case>/) and then the
+# variants its comparison needs (out/validation/<case>__<variant>/): the same file with
+# a few --set overrides, named and explained in docs/validation.md.  The document is
+# written from every out/validation/*/summary.json present, so rerunning one case
+# keeps the sections of the others.  Threads: RW_VALIDATE_THREADS (default: railwear's);
+# RW_RAILWEAR: the binary (default ./railwear).
 set -eu
 cd "$(dirname "$0")/.."
-[ -x ./railwear ] || make railwear
+rw=${RW_RAILWEAR:-./railwear}
+[ -x "$rw" ] || make railwear
+jobs=()
+[ -n "${RW_VALIDATE_THREADS:-}" ] && jobs=(-j "$RW_VALIDATE_THREADS")
 cases=("$@")
 if [ ${#cases[@]} -eq 0 ]; then
     cases=(florence_tram erri_tread_brake crh2_wuhan_guangzhou metro_temperature vietnam_hsr)
 fi
-ran=()
+root=out/validation
+mkdir -p "$root"
+
+# run NAME CONFIG [--set ...]: one railwear run into $root/NAME, timed
+run() {
+    local name=$1 cfg=$2
+    shift 2
+    echo "validate: $name ($cfg $*)"
+    local start
+    start=$(date +%s)
+    rm -rf "${root:?}/$name"
+    "$rw" --quiet "${jobs[@]}" --out "$root/$name" "$@" "$cfg"
+    echo "validate: $name done in $(( $(date +%s) - start )) s"
+}
+
+# figures of a run next to the document
+figures() {
+    local name=$1
+    mkdir -p "docs/validation/$name"
+    for f in refdims wheel_profiles wheel_wear wheel_crack rail_profiles rail_wear contact_points; do
+        [ -f "$root/$name/plots/$f.png" ] && cp "$root/$name/plots/$f.png" "docs/validation/$name/"
+    done
+    return 0
+}
+
+# a short run whose only product is the critical speed of its first step's profiles
+crit() {
+    local name=$1 cfg=$2
+    shift 2
+    run "$name" "$cfg" --set dynamics.run_length=100 --set campaign.rail_steps=1 --set campaign.wheel_steps=1 \
+        --set output.plots=false --set output.profiles_csv=false --set indices.nonlinear=true "$@"
+}
+
+variants_erri_tread_brake() {
+    local c=erri_tread_brake cfg=config/erri_tread_brake.yaml
+    # 001 §5: disc braking = the same wagon without tread heating
+    local quick=(--set output.plots=false --set indices.nonlinear=false)
+    run "${c}__disc" "$cfg" --set thermal.enabled=false "${quick[@]}"
+    # 001 §3.3's own premise for the rail force of a braked wheel, f = mu N
+    run "${c}__adhesion" "$cfg" --set thermal.brake_force=adhesion "${quick[@]}"
+    # tread temperature of the leading wheel over the line with 001's terminal stop
+    make -s build/bench/bench_thermal
+    for m in line adhesion; do
+        build/bench/bench_thermal --mode "$m" > "$root/${c}__thermal_$m.txt"
+    done
+    # new-wheel critical speed against the anti-yaw damping (an assumption of the vehicle file)
+    for cx in 0 100 130 135 139 140 150 170 250; do
+        crit "${c}__cx$cx" "$cfg" --set "vehicle.elements[3].cx=${cx}e3" --set "vehicle.elements[7].cx=${cx}e3"
+    done
+    # critical speed of the worn leading-left profile (on all wheels) at 135 kN s/m, where
+    # the new wheel hunts near 001's speed
+    for w in 02 04 06 08 10; do
+        local prof="$root/$c/steps/r01_w$w/wheel_leading_left.txt"
+        [ -f "$prof" ] || continue
+        crit "${c}__worn_w$w" "$cfg" --set "wheel.profile=$PWD/$prof" \
+            --set "vehicle.elements[3].cx=135e3" --set "vehicle.elements[7].cx=135e3"
+    done
+}
+
+variants_metro_temperature() {
+    local c=metro_temperature cfg=config/metro_temperature.yaml
+    local one="--set campaign.rail_steps=1 --set output.plots=false"
+    # f(T) scales the wear rate uniformly, so the profiles of these variants evolve as in the
+    # case itself and only their km differ: three wheel steps show it at a third of the cost
+    local three="--set campaign.wheel_steps=3"
+    # the six months mapped on the wheel steps instead of the (never reached) mileages
+    # shellcheck disable=SC2086
+    run "${c}__by_step" "$cfg" $one $three --set temperature_schedule.by=step \
+        "--set" "temperature_schedule.at=[1,2,3,4,5,6]" \
+        "--set" "temperature_schedule.temperature=[23.5,19.0,13.5,7.5,3.0,2.5]"
+    # constant 20 degC, the reference temperature of 000's f(T)
+    # shellcheck disable=SC2086
+    run "${c}__20C" "$cfg" $one $three "--set" "temperature_schedule.at=[]" "--set" "temperature_schedule.temperature=[]" \
+        --set damage.ambient_temperature=20
+    # one wheel step at other temperatures and hardness ratios (f(T), f(Hr) of 000)
+    local t hr
+    for t in 0 40; do
+        # shellcheck disable=SC2086
+        run "${c}__T$t" "$cfg" $one --set campaign.wheel_steps=1 "--set" "temperature_schedule.at=[]" \
+            "--set" "temperature_schedule.temperature=[]" --set damage.ambient_temperature=$t
+    done
+    for hr in 1.0 1.2; do
+        # shellcheck disable=SC2086
+        run "${c}__Hr$hr" "$cfg" $one --set campaign.wheel_steps=1 "--set" "temperature_schedule.at=[]" \
+            "--set" "temperature_schedule.temperature=[]" --set damage.ambient_temperature=20 \
+            --set damage.hardness_ratio=$hr
+    done
+    # shellcheck disable=SC2086
+    run "${c}__Hr0.93" "$cfg" $one --set campaign.wheel_steps=1 "--set" "temperature_schedule.at=[]" \
+        "--set" "temperature_schedule.temperature=[]" --set damage.ambient_temperature=20
+}
+
+variants_vietnam_hsr() {
+    local c=vietnam_hsr cfg=config/vietnam_hsr.yaml
+    # the primary stiffness as 003 prints it (6.17e5 N/m), for the record of the fix
+    local args=()
+    for e in 0 1 4 5; do
+        args+=(--set "vehicle.elements[$e].kx=0.617e6" --set "vehicle.elements[$e].ky=0.617e6")
+    done
+    crit "${c}__printed_kxy" "$cfg" "${args[@]}"
+}
+
 for c in "${cases[@]}"; do
     cfg="config/$c.yaml"
     [ -f "$cfg" ] || { echo "validate: $cfg not present, skipped"; continue; }
-    echo "validate: running $cfg"
-    start=$(date +%s)
-    ./railwear --quiet --out "out/validation/$c" "$cfg"
-    echo "validate: $c done in $(( $(date +%s) - start )) s"
-    # the key figures go next to the document
-    mkdir -p "docs/validation/$c"
-    for f in refdims wheel_profiles wheel_wear wheel_crack rail_profiles contact_points; do
-        [ -f "out/validation/$c/plots/$f.png" ] && cp "out/validation/$c/plots/$f.png" "docs/validation/$c/"
-    done
-    ran+=("$c")
+    run "$c" "$cfg"
+    figures "$c"
+    if declare -F "variants_$c" > /dev/null; then
+        "variants_$c"
+    fi
 done
-python3 tools/validation_report.py out/validation docs/validation.md "${ran[@]}"
+python3 tools/validation_report.py "$root" docs/validation.md
 echo "validate: wrote docs/validation.md"

@@ -29,15 +29,28 @@ def fmt(v, nd=2):
     return f"{v:.{nd}f}"
 
 
+def tail_slope(xs, ys):
+    """Slope of the second half of a series (from its middle point to its last), the
+    rate used to extrapolate beyond a run: the last two points alone swing with the
+    step-to-step scatter of the deepest point (a step that wears elsewhere adds ~0)."""
+    if len(xs) < 2:
+        return None
+    k = (len(xs) - 1) // 2
+    if not xs[-1] > xs[k]:
+        return None
+    return (ys[-1] - ys[k]) / (xs[-1] - xs[k])
+
+
 def interp(xs, ys, x, extrapolate=False):
     """Linear interpolation; beyond the last point None, or with extrapolate the line
-    through the last two points (the caller flags such values)."""
+    from the last point with the tail_slope of the series (the caller flags such values)."""
     for i in range(1, len(xs)):
         if x <= xs[i]:
             t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]) if xs[i] > xs[i - 1] else 1.0
             return ys[i - 1] + t * (ys[i] - ys[i - 1])
-    if extrapolate and len(xs) >= 2 and xs[-1] > xs[-2]:
-        return ys[-1] + (x - xs[-1]) * (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
+    m = tail_slope(xs, ys) if extrapolate else None
+    if m is not None:
+        return ys[-1] + (x - xs[-1]) * m
     return None
 
 
@@ -52,41 +65,40 @@ def florence(out_root, case):
     out.append(f"Case `config/{case}.yaml`; run time {s['wall_s']:.0f} s on this machine "
                f"(paper 004 §4.4: about 85 h for the 5 x 5 campaign).\n")
     out.append(f"### Reference dimensions of the {wheel.replace('_', ' ')} wheel vs 004 Table 5 (first rail step)\n")
+    qs = ("Hb", "Lbe", "Qr")
+    series = {q: [s["new_wheel"][q]] + [st["wheels"][wheel][q] for st in steps1] for q in qs}
+    mkm = [m["mileage_km"] for m in meas]
+    mser = {q: [m[q + "_mm"] for m in meas] for q in qs}
+    out.append("Table 5 (data/measured/florence_table5.csv): " +
+               "; ".join(f"{m['mileage_km']:.0f} km: Hb {m['Hb_mm']:.2f}, Lbe {m['Lbe_mm']:.2f}, Qr {m['Qr_mm']:.2f}"
+                         for m in meas) + " mm.\n")
+    out.append("The simulated steps end long before the first measurement after new, so the comparison is made at "
+               "the simulated mileages, with the measured values interpolated linearly between 0 and "
+               f"{mkm[1]:.0f} km (no extrapolation of the model):\n")
     out.append("| mileage km | Hb meas | Hb sim | error | Lbe meas | Lbe sim | error | Qr meas | Qr sim | error |")
     out.append("|---|---|---|---|---|---|---|---|---|---|")
-    sq = {"Hb": [], "Lbe": [], "Qr": []}
-    series = {}
-    for q in ("Hb", "Lbe", "Qr"):
-        series[q] = [s["new_wheel"][q]] + [st["wheels"][wheel][q] for st in steps1]
-    extrapolated = False
-    for m in meas:
-        row = [fmt(m["mileage_km"], 0)]
-        for q in ("Hb", "Lbe", "Qr"):
-            sim = interp(km, series[q], m["mileage_km"])
-            flag = ""
-            if sim is None:
-                sim = interp(km, series[q], m["mileage_km"], extrapolate=True)
-                flag = "*" if sim is not None else ""
-                extrapolated = extrapolated or bool(flag)
-            err = None if sim is None else sim - m[q + "_mm"]
-            if err is not None and m["mileage_km"] > 0:
+    sq = {q: [] for q in qs}
+    for k in range(1, len(km)):
+        row = [fmt(km[k], 0)]
+        for q in qs:
+            me = interp(mkm, mser[q], km[k])
+            sim = series[q][k]
+            err = None if me is None else sim - me
+            if err is not None:
                 sq[q].append(err * err)
-            row += [fmt(m[q + "_mm"]), fmt(sim) + flag, fmt(err) + flag]
+            row += [fmt(me), fmt(sim), fmt(err)]
         out.append("| " + " | ".join(row) + " |")
     rms = {q: (math.sqrt(sum(v) / len(v)) if v else None) for q, v in sq.items()}
     out.append("")
-    if extrapolated:
-        out.append(f"\\* the simulation ends at {km[-1]:.0f} km: values marked * extrapolate the last two "
-                   "simulated steps linearly to the measured mileage, so their errors mostly measure the "
-                   "over-predicted wear rate (see below).\n")
-    out.append("RMS error over the measured points after 0 km: " +
-               ", ".join(f"{q} {fmt(rms[q], 3)} mm" for q in rms) + ".\n")
-    meas_trend = {q: meas[-1][q + "_mm"] - meas[0][q + "_mm"] for q in ("Hb", "Lbe", "Qr")}
-    sim_at_last = {q: interp(km, series[q], meas[-1]["mileage_km"], extrapolate=True) for q in ("Hb", "Lbe", "Qr")}
-    out.append("Change from new to the last measurement (70 156 km, simulated values extrapolated): measured " +
-               ", ".join(f"{q} {meas_trend[q]:+.2f} mm" for q in meas_trend) + "; simulated " +
-               ", ".join(f"{q} {fmt(None if sim_at_last[q] is None else sim_at_last[q] - series[q][0])} mm"
-                         for q in sim_at_last) + ".\n")
+    out.append("RMS error over the simulated steps: " + ", ".join(f"{q} {fmt(rms[q], 3)} mm" for q in rms) + ".\n")
+    out.append("Rate of change, mm per 1000 km (measured: new → 70 156 km; simulated: new → "
+               f"{km[-1]:.0f} km):\n")
+    out.append("| quantity | measured | simulated | simulated / measured |\n|---|---|---|---|")
+    for q in qs:
+        rm = 1000.0 * (mser[q][-1] - mser[q][0]) / (mkm[-1] - mkm[0])
+        rs = 1000.0 * (series[q][-1] - series[q][0]) / km[-1] if km[-1] > 0 else None
+        out.append(f"| {q} | {rm:+.4f} | {fmt(rs, 4)} | {ratio(rs, rm, 1)} |")
+    out.append("")
     last = steps1[-1] if steps1 else None
     if last:
         w = last["wheels"][wheel]
@@ -98,20 +110,13 @@ def florence(out_root, case):
         out.append(f"| maximum wheel crack depth | ≈ 0.73 mm, tread and flange (§5.2) | {w['max_crack_mm']:.3f} mm"
                    f"{', ' + w['crack_zone'].replace('_', ' ') if w.get('crack_zone') else ''} |")
         out.append("")
-        out.append("| wheel step | mileage km | km in step | max wear mm | Hb | Lbe | Qr | max crack mm |")
-        out.append("|---|---|---|---|---|---|---|---|")
-        for st in steps1:
-            ww = st["wheels"][wheel]
-            out.append(f"| {st['wheel_step']} | {st['mileage_km']:.0f} | {st['km_step']:.0f} | "
-                       f"{ww['max_wear_mm']:.3f} | {fmt(ww['Hb'])} | {fmt(ww['Lbe'])} | {fmt(ww['Qr'])} | "
-                       f"{ww['max_crack_mm']:.3f} |")
-        out.append("")
+        out += wheel_step_table(steps1, wheel, [
+            ("max wear mm", lambda st, w: f"{w['max_wear_mm']:.3f}"), ("Hb", lambda st, w: fmt(w["Hb"])),
+            ("Lbe", lambda st, w: fmt(w["Lbe"])), ("Qr", lambda st, w: fmt(w["Qr"])),
+            ("max crack mm", lambda st, w: f"{w['max_crack_mm']:.3f}")])
     if s.get("rail_steps"):
         out.append("### Rail steps\n")
-        out.append("| rail step | vehicle passes | total passes | max rail wear mm |\n|---|---|---|---|")
-        for r in s["rail_steps"]:
-            out.append(f"| {r['rail_step']} | {r['passes']:.0f} | {r['passes_total']:.0f} | {r['max_wear_mm']:.3f} |")
-        out.append("")
+        out += rail_steps_table(s["rail_steps"])
     for f, cap in (("refdims", "reference dimensions vs mileage, with Table 5"),
                    ("wheel_profiles", "wheel profile evolution"), ("wheel_wear", "cumulative wheel wear"),
                    ("wheel_crack", "crack depth net of wear"), ("rail_profiles", "rail profile evolution")):
@@ -121,27 +126,836 @@ def florence(out_root, case):
     return "\n".join(out), rms
 
 
+# ---- helpers of the other cases ------------------------------------------------------------
+
+
+def load(out_root, name):
+    path = os.path.join(out_root, name, "summary.json")
+    if not os.path.exists(path):
+        return None
+    with open(path) as f:
+        return json.load(f)
+
+
+def rail1(s):
+    return [st for st in s["steps"] if st["rail_step"] == 1]
+
+
+def num(v):
+    return v is not None and isinstance(v, (int, float)) and math.isfinite(v)
+
+
+def kmh(v, nd=0):
+    return fmt(v, nd) if num(v) else "–"
+
+
+def pct(a, b, nd=1):
+    if not (num(a) and num(b)) or b == 0:
+        return "–"
+    return f"{100.0 * (a / b - 1.0):+.{nd}f} %"
+
+
+def ratio(a, b, nd=1):
+    if not (num(a) and num(b)) or b == 0:
+        return "–"
+    return f"{a / b:.{nd}f}"
+
+
+def less(a, b):
+    """'NN % less' of a against b."""
+    if not (num(a) and num(b)) or b == 0:
+        return "–"
+    return f"{100.0 * (1.0 - a / b):.0f} % less"
+
+
+def sim_at(km, depth, at):
+    """Simulated depth at mileage `at` and a flag: '' inside the run, '*' extrapolated."""
+    v = interp(km, depth, at)
+    if v is not None:
+        return v, ""
+    return interp(km, depth, at, extrapolate=True), "*"
+
+
+def first_reach(km, depth, target):
+    """Mileage at which a (cumulative) depth series first reaches target: interpolated
+    inside the run, extrapolated (flag True) with its tail_slope beyond it."""
+    for i in range(1, len(km)):
+        if depth[i] >= target > depth[i - 1]:
+            t = (target - depth[i - 1]) / (depth[i] - depth[i - 1])
+            return km[i - 1] + t * (km[i] - km[i - 1]), False
+    m = tail_slope(km, depth)
+    if m is not None and m > 0 and depth[-1] < target:
+        return km[-1] + (target - depth[-1]) / m, True
+    return None, False
+
+
+def wear_table(out_root, name, step_dir):
+    """steps/<step_dir>/wear.csv: list of dicts (s_mm, y_mm, z_mm, zone, wear_<wheel>_mm, ...)."""
+    path = os.path.join(out_root, name, "steps", step_dir, "wear.csv")
+    if not os.path.exists(path):
+        return None
+    return read_csv(path)
+
+
+def step_dir(st):
+    return f"r{st['rail_step']:02d}_w{st['wheel_step']:02d}"
+
+
+def zone_max(rows, wheel, pred):
+    vals = [r["wear_" + wheel + "_mm"] for r in rows if pred(r) and r.get("wear_" + wheel + "_mm") is not None]
+    return max(vals) if vals else None
+
+
+def band(rows, wheel, frac=0.1):
+    """Lateral range (y, mm; 0 = nominal rolling circle, + field side) where the wear exceeds
+    frac of its maximum: (y_min, y_max, y_at_max)."""
+    key = "wear_" + wheel + "_mm"
+    m = max(r[key] for r in rows)
+    if not m > 0:
+        return None
+    ys = [r["y_mm"] for r in rows if r[key] >= frac * m]
+    ypk = max(rows, key=lambda r: r[key])["y_mm"]
+    return min(ys), max(ys), ypk
+
+
+def read_ref(path):
+    """A paper's reference results (data/measured/*_reference.csv): quantity -> row of strings,
+    numbers converted where they parse."""
+    out = {}
+    with open(path) as f:
+        lines = [l for l in f if l.strip() and not l.startswith('#')]
+    r = csv.reader(lines)
+    header = next(r)
+    for row in r:
+        d = {}
+        for h, v in zip(header, row):
+            try:
+                d[h] = float(v)
+            except ValueError:
+                d[h] = v
+        out[row[0]] = d
+    return out
+
+
+def wheel_step_table(steps, wheel, columns):
+    """Markdown lines of a per-wheel-step table: step, mileage, km in step, then `columns`,
+    a list of (header, f(step, step's wheel entry) -> cell text)."""
+    heads = ["wheel step", "mileage km", "km in step"] + [h for h, _ in columns]
+    out = ["| " + " | ".join(heads) + " |", "|" + "---|" * len(heads)]
+    for st in steps:
+        w = st["wheels"][wheel]
+        cells = [str(st["wheel_step"]), f"{st['mileage_km']:.0f}", f"{st['km_step']:.0f}"]
+        out.append("| " + " | ".join(cells + [f(st, w) for _, f in columns]) + " |")
+    out.append("")
+    return out
+
+
+def rail_steps_table(rail_steps):
+    """Markdown lines of the rail-step table of summary.json's rail_steps."""
+    out = ["| rail step | vehicle passes | total passes | max rail wear mm |", "|---|---|---|---|"]
+    for r in rail_steps:
+        out.append(f"| {r['rail_step']} | {r['passes']:.0f} | {r['passes_total']:.0f} | {r['max_wear_mm']:.3f} |")
+    out.append("")
+    return out
+
+
+def time_of(s):
+    return s["wall_s"] if s and num(s.get("wall_s")) else None
+
+
+def times(out_root, names):
+    t = 0.0
+    for n in names:
+        s = load(out_root, n)
+        if s and num(s.get("wall_s")):
+            t += s["wall_s"]
+    return t
+
+
+def variant_names(out_root, case):
+    return sorted(d for d in os.listdir(out_root) if d.startswith(case + "__") and
+                  os.path.exists(os.path.join(out_root, d, "summary.json")))
+
+
+def figures_md(case, items):
+    out = []
+    for f, cap in items:
+        if os.path.exists(os.path.join("docs", "validation", case, f + ".png")):
+            out.append(f"![{cap}](validation/{case}/{f}.png)\n")
+    return out
+
+
+def crit_of(s):
+    """(nonlinear km/h or None, above_bracket, linear km/h) of the first step."""
+    if not s or not s["steps"]:
+        return None, False, None
+    i = s["steps"][0].get("indices") or {}
+    return i.get("critical_speed_kmh"), bool(i.get("critical_speed_above_bracket")), i.get("critical_speed_linear_kmh")
+
+
+def crit_text(v, above, vmax=720):
+    if num(v):
+        return f"{v:.0f}"
+    return f"> {vmax:.0f}" if above else "–"
+
+
+# 000 Table 3 / eqs. 4-7 (the paper's coefficients, quoted)
+F_HR_W = (4.6185, 3.5597, 1.6554)
+K10_W = 5.1135
+M_W = (0.4671, -0.5302, 0.0303)
+
+
+def f_hr_wheel(hr):
+    a, b, c = F_HR_W
+    return a * (1.0 - b * math.exp(-c * hr))
+
+
+def f_t_wheel(hr, T):
+    m = M_W[0] * hr + M_W[1] if hr < 1.2 else M_W[2]
+    return (f_hr_wheel(hr) * K10_W + m * (T - 20.0)) / (f_hr_wheel(hr) * K10_W)
+
+
+# ---- ERRI wagon, tread braking (001) ------------------------------------------------------------
+
+
+def parse_bench_thermal(path):
+    """Peak tread temperature of wheel 0 from build/bench/bench_thermal's output."""
+    if not os.path.exists(path):
+        return None
+    out = {}
+    with open(path) as f:
+        for line in f:
+            line = line.strip()
+            if line.startswith("wheel 0: peak"):
+                w = line.split()
+                out["peak"] = float(w[3])
+                out["s"] = float(w[7])
+                if "max brake power" in line:
+                    out["p_kw"] = float(line.split("max brake power")[1].split()[0])
+            elif line.startswith("brake energy") and "peak" in out and "rail_chill" not in out:
+                def after(key):
+                    return float(line.split(key)[1].split()[0].rstrip("),"))
+                out["e_brake"] = after("brake energy")
+                out["e_in"] = after("into wheel")
+                out["rail_chill"] = after("rail chill")
+                out["stored"] = after("stored")
+    return out or None
+
+
+def stop_closed_form(V0=22.5, a=0.3):
+    """Loss-free tread temperature rise of a stop of the ERRI wagon (K): flux q0 (1 - t/t_s) on a
+    semi-infinite body, dT_max = (4/3)(q0/e) sqrt(t_s / (2 pi)) at t_s / 2; q0 = beta F V0 / A_w,
+    beta of 001 eq. 1 (composite block 2 x 320 x 80 mm, 001 Table 2), F the wheel's share of the
+    wagon's (translating + rotating) inertia force.  Masses: data/vehicles/erri_wagon.yaml."""
+    lam, rho, c = 51.9, 7850.0, 460.0
+    kw, kb = lam / (rho * c), 5.0 / (2670.0 * 1500.0)
+    R, Hb, Lb = 0.46, 0.08, 0.32
+    Aw, Ab = 2 * math.pi * R * Hb, 2 * Lb * Hb
+    beta = 1 / (1 + math.sqrt(kw / kb) * 5.0 * Ab / (lam * Aw))
+    M = 32000 + 2 * 2615 + 4 * 1813
+    F = (M / 8 + (112 / 2) / R ** 2) * a
+    q0 = beta * F * V0 / Aw
+    ts = V0 / a
+    return 4 / 3 * q0 / math.sqrt(lam * rho * c) * math.sqrt(ts / (2 * math.pi))
+
+
+def erri(out_root, case):
+    s = load(out_root, case)
+    P = {k: v["value"] for k, v in read_ref("data/measured/erri_001_reference.csv").items()}
+    vc = P["critical_speed_new"]
+    disc = load(out_root, case + "__disc")
+    adh = load(out_root, case + "__adhesion")
+    wheel = s["report_wheel"]
+    st1 = rail1(s)
+    out = ["## ERRI wagon with tread brakes, Bhubaneswar – Cuttack (paper 001)\n"]
+    names = [case] + variant_names(out_root, case)
+    out.append(f"Case `config/{case}.yaml` (tread braking: `thermal.enabled`, brake force from the speed "
+               f"profile); {len(st1)} wheel steps of {s['steps'][0]['max_wear_mm']:.2f} mm on the "
+               f"{s['line_length_km']:.1f} km line, rails not updated, critical speed by the perturbation "
+               f"method on every step.  Run time {s['wall_s']:.0f} s; with the variants below "
+               f"{times(out_root, names):.0f} s of railwear plus the thermal benchmark (paper 001: a profile "
+               f"update every {P['update_interval']:.0f} km up to {P['total_mileage']:.0f} km).  Paper values: "
+               "data/measured/erri_001_reference.csv.\n")
+    out.append("Variants (same file, `--set`): `__disc` disc braking (`thermal.enabled=false`: the wheel stays "
+               "at ambient temperature); `__adhesion` tread braking with 001 §3.3's own rail force of a braked "
+               "wheel, f = μN (`thermal.brake_force=adhesion`); `__cxN` the new wheel with N kN s/m anti-yaw "
+               "damping; `__worn_wKK` the leading-left profile after KK steps on every wheel, 135 kN s/m.\n")
+    # wheel steps
+    out.append(f"### Wheel steps, {wheel.replace('_', ' ')} wheel (001 reports the front axle of the front bogie)\n")
+    out.append("| step | tread: mileage km | km in step | max wear mm | zone | Sd | qR | conicity 3 mm | "
+               "V_crit km/h | linear km/h | Y/Q max | disc: mileage km | adhesion: mileage km |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+    dsteps = rail1(disc) if disc else []
+    asteps = rail1(adh) if adh else []
+    for k, st in enumerate(st1):
+        w = st["wheels"][wheel]
+        i = st.get("indices") or {}
+        con = {c["amplitude_mm"]: c["tan_gamma_e"] for c in i.get("conicity", [])}
+        yq = i.get("wheels", [{}])[0].get("yq_max") if i.get("wheels") else None
+        dk = dsteps[k]["mileage_km"] if k < len(dsteps) else None
+        ak = asteps[k]["mileage_km"] if k < len(asteps) else None
+        out.append(f"| {st['wheel_step']} | {st['mileage_km']:.0f} | {st['km_step']:.0f} | {w['max_wear_mm']:.3f} | "
+                   f"{w['wear_zone'].replace('_', ' ')} | {fmt(w['Sd'])} | {fmt(w['qR'])} | {fmt(con.get(3), 3)} | "
+                   f"{crit_text(i.get('critical_speed_kmh'), i.get('critical_speed_above_bracket'))} | "
+                   f"{kmh(i.get('critical_speed_linear_kmh'))} | {fmt(yq, 3)} | {kmh(dk)} | {kmh(ak)} |")
+    out.append("")
+    out.append("V_crit and the indices are those of the profiles each step ran on (at the mileage where the "
+               "step starts); V_crit is searched up to 720 km/h.\n")
+    # tread vs disc: wear rates of the first step (same new profiles)
+    rows = {}
+    for label, run in (("tread (speed profile)", s), ("disc", disc), ("tread, f = μN (001 §3.3)", adh)):
+        if not run:
+            continue
+        st = rail1(run)[0]
+        wt = wear_table(out_root, case if run is s else (case + ("__disc" if run is disc else "__adhesion")),
+                        step_dir(st))
+        if not wt:
+            continue
+        km = st["km_step"]
+        r = {}
+        for wh in ("leading_left", "leading_right"):
+            fr = zone_max(wt, wh, lambda q: q["zone"] == 1)
+            te = zone_max(wt, wh, lambda q: q["zone"] == 0 and q["y_mm"] >= 5.0)
+            r[wh] = tuple((1000.0 * v / km) if num(v) else None for v in (fr, te))
+        rows[label] = (km, r)
+    if rows:
+        out.append("### Tread vs disc braking: wear rate of the new wheels (first step), 001 §5 / Fig. 14\n")
+        out.append("Deepest wear per 1000 km (µm) in the flange-root zone and on the tread's field side (y ≥ +5 mm "
+                   "from the nominal rolling circle) of the leading wheels, first step (same new profiles).\n")
+        out.append("| braking | km to 0.1 mm | left: flange root | left: tread, field side | right: flange root | "
+                   "right: tread, field side |")
+        out.append("|---|---|---|---|---|---|")
+        for label, (km, r) in rows.items():
+            l, rr = r["leading_left"], r["leading_right"]
+            out.append(f"| {label} | {km:.0f} | " + " | ".join(fmt(1000 * v if num(v) else None, 1)
+                                                           for v in l + rr) + " |")
+        out.append("")
+        if "disc" in rows and "tread (speed profile)" in rows:
+            t = rows["tread (speed profile)"][1]["leading_left"]
+            d = rows["disc"][1]["leading_left"]
+            out.append(f"Tread / disc, left flange root {ratio(t[0], d[0], 4)}, left tread field side "
+                       f"{ratio(t[1], d[1], 4)} (001: tread braking wears the flange root and the end of the tread "
+                       "more).  ")
+        if "disc" in rows and "tread, f = μN (001 §3.3)" in rows:
+            t = rows["tread, f = μN (001 §3.3)"][1]["leading_left"]
+            d = rows["disc"][1]["leading_left"]
+            out.append(f"With 001's f = μN: {ratio(t[0], d[0], 3)} at the flange root, {ratio(t[1], d[1], 3)} on the "
+                       "tread's field side.\n")
+    # temperatures
+    tl = parse_bench_thermal(os.path.join(out_root, case + "__thermal_line.txt"))
+    ta = parse_bench_thermal(os.path.join(out_root, case + "__thermal_adhesion.txt"))
+    if tl or ta:
+        out.append("### Tread temperature (leading wheel, whole line with 001's stop at the terminal)\n")
+        out.append("`build/bench/bench_thermal` (tools/bench/bench_thermal.c): the wagon over the line with the "
+                   "thermal wrapper, ambient and rail 30 °C, 1-D conduction under the 80 mm block band, "
+                   "convection 3.6 V, rail chill 3·10⁶ W/(m² K) over the patch (001 §3.3).\n")
+        out.append("| rail force of a braked wheel | peak °C | paper 001 | error | max brake power kW | "
+                   "brake energy MJ | lost to the rail MJ |")
+        out.append("|---|---|---|---|---|---|---|")
+        for label, t in (("speed profile (energy-consistent)", tl), ("f = μN (001 §3.3)", ta)):
+            if not t:
+                continue
+            out.append(f"| {label} | {t['peak']:.1f} | ≈ {P['peak_tread_temperature']:.1f} (§6, Fig. 10) | "
+                       f"{t['peak'] - P['peak_tread_temperature']:+.0f} K | "
+                       f"{fmt(t.get('p_kw'), 1)} | {fmt(t.get('e_brake'), 2)} | {fmt(t.get('rail_chill'), 2)} |")
+        out.append("")
+    # critical speed vs damping and with wear
+    cx = []
+    for d in variant_names(out_root, case):
+        if d.startswith(case + "__cx"):
+            v, above, lin = crit_of(load(out_root, d))
+            cx.append((float(d.split("__cx")[1]), v, above, lin))
+    cx.sort()
+    if cx:
+        out.append(f"### Critical speed of the new wheel (001 §5.1: 97 m/s = {vc:.0f} km/h)\n")
+        out.append("The anti-yaw damping is not in 001 (the vehicle file assumes 250 kN s/m per damper, "
+                   "data/vehicles/erri_wagon.yaml); the new-wheel critical speed against it:\n")
+        out.append(f"| anti-yaw damping kN s/m | V_crit km/h (perturbation) | error vs {vc:.0f} | linear estimate km/h |")
+        out.append("|---|---|---|---|")
+        for c_, v, above, lin in cx:
+            out.append(f"| {c_:.0f} | {crit_text(v, above)} | {pct(v, vc) if num(v) else '–'} | {kmh(lin)} |")
+        out.append("")
+    worn = []
+    for d in variant_names(out_root, case):
+        if d.startswith(case + "__worn_w"):
+            k = int(d.split("__worn_w")[1])
+            v, above, lin = crit_of(load(out_root, d))
+            km = st1[k - 1]["mileage_km"] if k - 1 < len(st1) else None
+            worn.append((k, km, v, above, lin))
+    new135 = next((x for x in cx if x[0] == 135), None)
+    if worn and new135:
+        worn.sort()
+        out.append("Trend with wear at 135 kN s/m (leading-left profile after k steps on every wheel; 001 Fig. 19: "
+                   f"a slight rise up to {P['critical_speed_rise_until']:.0f} km, then a sharp fall):\n")
+        out.append("| after step | mileage km | V_crit km/h | change vs new | linear km/h |")
+        out.append("|---|---|---|---|---|")
+        out.append(f"| 0 | 0 | {crit_text(new135[1], new135[2])} | – | {kmh(new135[3])} |")
+        for k, km, v, above, lin in worn:
+            out.append(f"| {k} | {kmh(km)} | {crit_text(v, above)} | {pct(v, new135[1])} | {kmh(lin)} |")
+        out.append("")
+    # Y/Q and wear number, new vs last profiles
+    i0 = st1[0].get("indices") or {}
+    iN = st1[-1].get("indices") or {}
+    if i0.get("wheels") and iN.get("wheels"):
+        w0, wN = i0["wheels"][0], iN["wheels"][0]
+        out.append("| index, leading left wheel | new | after %d steps (%.0f km) | change | paper 001 (new → %.0f km) |"
+                   % (st1[-1]["wheel_step"] - 1, iN.get("mileage_km", 0), P["total_mileage"]))
+        out.append("|---|---|---|---|---|")
+        out.append(f"| Y/Q max | {fmt(w0.get('yq_max'), 3)} | {fmt(wN.get('yq_max'), 3)} | "
+                   f"{pct(wN.get('yq_max'), w0.get('yq_max'))} | {P['yq_max_new']:.4f} → {P['yq_max_worn']:.3f} "
+                   f"({pct(P['yq_max_worn'], P['yq_max_new'])}; §5.2 quotes +53.6 %, relative to the worn value) |")
+        out.append(f"| wear number, mean N | {fmt(w0.get('wear_number_mean_N'), 1)} | {fmt(wN.get('wear_number_mean_N'), 1)} | "
+                   f"{pct(wN.get('wear_number_mean_N'), w0.get('wear_number_mean_N'))} | "
+                   f"+{P['wear_number_mean_change']:.2f} % (§5.3) |")
+        out.append("")
+    out += figures_md(case, (("wheel_profiles", "wheel profile evolution (tread braking)"),
+                             ("wheel_wear", "cumulative wheel wear (tread braking)"),
+                             ("contact_points", "contact points")))
+    out.append(f"All figures of the run: `out/validation/{case}/plots/`.\n")
+    # honest paragraph
+    km1 = st1[0]["km_step"]
+    out.append("### Where the model differs from 001, and why\n")
+    out.append(f"- **Wear rate.** 0.1 mm of wheel wear takes {km1:.0f} km on the new wheels here; 001 runs "
+               f"{P['update_interval']:.0f} km between profile updates and shows a worn but serviceable wheel after "
+               f"{P['total_mileage']:.0f} km "
+               f"(the depth per update is only in its Fig. 14).  After {len(st1)} steps the wagon has run "
+               f"{st1[-1]['mileage_km']:.0f} km.  As on Florence, the wear comes from the curves (flange-root "
+               "contact of the leading wheels in the 526–2000 m curves, USFD severe regime); the curve layout "
+               "is reconstructed (data/lines/bhubaneswar_cuttack.yaml) and 001's slip-dependent friction "
+               "(μ₀ 0.55 → 0.22 at high slip) is replaced by dry μ 0.4.  No wear constant was changed.")
+    if tl and ta:
+        out.append(f"- **Temperatures.** With the brake force that decelerates the wagon as the speed profile "
+                   f"says, the leading wheel peaks at {tl['peak']:.0f} °C (the rail takes "
+                   f"{fmt(tl.get('rail_chill'), 2)} of the {fmt(tl.get('e_in'), 2)} MJ put into the wheel).  "
+                   f"001's ≈ {P['peak_tread_temperature']:.0f} °C is out of reach of the energy the stop has to "
+                   f"dissipate: even with no loss at all, the closed form for a linearly falling flux on a "
+                   f"semi-infinite rim, ΔT = (4/3)(q₀/e)·sqrt(t_s/2π), gives {stop_closed_form():.0f} K for the stop "
+                   f"from 22.5 m/s at 0.3 m/s².  001's own premise f = μN, i.e. braking at the adhesion limit (block work "
+                   f"{fmt(ta.get('e_brake'), 1)} MJ per wheel over the line instead of {fmt(tl.get('e_brake'), 1)} MJ), gives "
+                   f"{ta['peak']:.0f} °C here.  Below 100 °C E is unchanged (EN 1993-1-2), so with the "
+                   "energy-consistent force tread and disc braking wear alike; only the adhesion premise heats "
+                   "the steel enough to soften it (G falls to about two thirds at 450 °C) and move the wear.")
+    out.append("- **Tread vs disc distribution.** 001 finds more wear at the flange root and at the end of the "
+               "tread with tread braking.  The model agrees in direction only under 001's f = μN premise (the "
+               "table above); with the energy-consistent brake force the difference is below 0.1 %.  The heating "
+               "acts through G and ν in FASTSIM (more slip at the same creep forces) and through the "
+               "contact state's ρ(T) in the mass-to-depth conversion (+2.5 % depth at "
+               "600 °C); wear by the brake block itself is not modelled (001 neglects it too).")
+    jump = None
+    fin = [(c_, v) for c_, v, _, _ in cx if num(v)]
+    for (c0, v0), (c1, v1) in zip(fin, fin[1:]):
+        if v1 - v0 > 100 and (jump is None or v1 - v0 > jump[3] - jump[2]):
+            jump = (c0, c1, v0, v1)
+    txt = ("- **Critical speed.** With the assumed 250 kN s/m anti-yaw dampers the new wagon does not hunt "
+           "below 720 km/h.  ")
+    if jump:
+        txt += (f"Less damping brings it down to 001's range, but the search result jumps from {jump[2]:.0f} to "
+                f"{jump[3]:.0f} km/h between {jump[0]:.0f} and {jump[1]:.0f} kN s/m, across 001's {vc:.0f} km/h "
+                "(above the jump a narrow band of unstable speeds near 330 km/h vanishes, or the 36 km/h scan "
+                "step passes over it), so 97 m/s cannot be reproduced robustly by this one assumed parameter and "
+                "the damping was not calibrated.  ")
+    if worn and new135:
+        lw = [l for _, _, _, _, l in worn if num(l)]
+        if lw and num(new135[3]):
+            txt += (f"With wear the critical speed rises (linear estimate {pct(lw[-1], new135[3], 0)} after "
+                    f"{worn[-1][0]} steps; the perturbation results scatter because of the same jump), 001's early "
+                    f"rise; the sharp fall 001 finds after {P['critical_speed_rise_until']:.0f} km is not reached in "
+                    "these steps.  ")
+    txt += ("The perturbation here is an initial lateral offset of every wheelset on a rigid straight track "
+            "(001: a 5 mm vertical ramp on a flexible track).")
+    out.append(txt)
+    out.append("")
+    summary = [("ERRI wagon (001)", "peak tread temperature",
+                f"≈ {P['peak_tread_temperature']:.0f} °C",
+                (f"{tl['peak']:.0f} °C (f = μN: {ta['peak']:.0f} °C)" if tl and ta else "–"),
+                (f"{ta['peak'] - P['peak_tread_temperature']:+.0f} K (f = μN)" if ta else "–"), s["wall_s"]),
+               ("ERRI wagon (001)", "new-wheel critical speed", f"{vc:.0f} km/h",
+                crit_text(*crit_of(s)[:2]) + " km/h", "not reached (assumed damping)", None),
+               ("ERRI wagon (001)", "km per 0.1 mm, first step", f"update every {P['update_interval']:.0f} km",
+                f"{km1:.0f} km", "depth per update not stated", None)]
+    return "\n".join(out), summary
+
+
+# ---- CRH2, Wuhan - Guangzhou (002) -----------------------------------------------------------------
+
+
+def crh2(out_root, case):
+    s = load(out_root, case)
+    st1 = rail1(s)
+    meas = read_csv("data/measured/crh2_wear_depth.csv")
+    km = [0.0] + [st["mileage_km"] for st in st1]
+    dep = [0.0] + [st["max_wear_mm"] for st in st1]
+    out = ["## CRH2 EMU on the Wuhan – Guangzhou line (paper 002)\n"]
+    out.append(f"Case `config/{case}.yaml`: the curve shares of 002 Table 2 on one {s['line_length_km']:.0f} km line, "
+               f"LMA / CN60 1:40, USFD, {len(st1)} steps of D_step = 0.1 mm (002 §3.1), rigid track.  "
+               f"Run time {s['wall_s']:.0f} s.\n")
+    out.append("### Maximum wheel wear depth vs mileage (most worn wheel; 002 §3.1, data/measured/crh2_wear_depth.csv)\n")
+    out.append("| mileage km | measured mm | simulated mm | error mm | simulated km to the measured depth | "
+               "measured / simulated mileage |")
+    out.append("|---|---|---|---|---|---|")
+    summary = []
+    flagged = False
+    for m in meas:
+        sim, flag = sim_at(km, dep, m["mileage_km"])
+        flagged = flagged or bool(flag)
+        reach, ex = first_reach(km, dep, m["max_wear_mm"])
+        out.append(f"| {m['mileage_km']:.0f} | {m['max_wear_mm']:.2f} | {fmt(sim, 3)}{flag} | "
+                   f"{fmt(None if sim is None else sim - m['max_wear_mm'], 3)}{flag} | "
+                   f"{kmh(reach)}{'*' if ex else ''} | {ratio(m['mileage_km'], reach)} |")
+        summary.append(("CRH2 (002)", f"mileage to {m['max_wear_mm']:.2f} mm", f"{m['mileage_km']:.0f} km",
+                        f"{kmh(reach)} km{' (extrap.)' if ex else ''}", f"field / model {ratio(m['mileage_km'], reach)}",
+                        s["wall_s"] if not summary else None))
+    out.append("")
+    if flagged:
+        out.append(f"\\* beyond the simulated {km[-1]:.0f} km: extrapolated with the mean rate of the second half "
+                   "of the run.\n")
+    out.append("| step | mileage km | km in step | max wear mm (all wheels) | report wheel zone | Sd | qR | conicity 3 mm |")
+    out.append("|---|---|---|---|---|---|---|---|")
+    wheel = s["report_wheel"]
+    for st in st1:
+        w = st["wheels"][wheel]
+        con = {c["amplitude_mm"]: c["tan_gamma_e"] for c in (st.get("indices") or {}).get("conicity", [])}
+        out.append(f"| {st['wheel_step']} | {st['mileage_km']:.0f} | {st['km_step']:.0f} | {st['max_wear_mm']:.3f} | "
+                   f"{w['wear_zone'].replace('_', ' ')} | {fmt(w['Sd'])} | {fmt(w['qR'])} | {fmt(con.get(3), 3)} |")
+    out.append("")
+    wt = wear_table(out_root, case, step_dir(st1[-1]))
+    bd = None
+    if wt:
+        wmax = max(st1[-1]["wheels"], key=lambda k: st1[-1]["wheels"][k]["max_wear_mm"])
+        bd = band(wt, wmax)
+        if bd:
+            out.append(f"Worn band after {st1[-1]['mileage_km']:.0f} km ({wmax.replace('_', ' ')}, wear above 10 % of its "
+                       f"maximum): y = {bd[0]:+.0f} … {bd[1]:+.0f} mm about the nominal rolling circle, deepest at "
+                       f"{bd[2]:+.0f} mm (002 §3.1 measured: −20 … +25 mm, and −30 … −40 mm on the flange).\n")
+    out += figures_md(case, (("wheel_profiles", "wheel profile evolution"), ("wheel_wear", "cumulative wheel wear")))
+    out.append(f"All figures of the run: `out/validation/{case}/plots/`.\n")
+    r1, _ = first_reach(km, dep, meas[0]["max_wear_mm"])
+    out.append("### Where the model differs from 002, and why\n")
+    out.append(f"- **Wear rate.** The model reaches {meas[0]['max_wear_mm']:.2f} mm after {kmh(r1)} km where the "
+               f"field needed {meas[0]['mileage_km']:.0f} km (factor {ratio(meas[0]['mileage_km'], r1)}), the same "
+               "sign as on Florence and a smaller factor.  On this line the wear comes from the tread "
+               "(large radii, no flange contact), so the USFD mild regime and the creepages of the curves set it; "
+               "the curve set is 002 Table 2 on one line, but cant, transitions and speed changes are assumed, "
+               "and the dynamics runs on rigid track (002 couples a CRTS I slab track, whose railpads lower the "
+               "creep forces: 002's railpad study changes the wear by tens of per cent).  No wear constant was "
+               "changed.")
+    out.append("- **Profiles.** The LMA wheel and CN60 rail are generated from their public descriptions "
+               "(data/profiles); small differences of the tread slope change the conicity and the "
+               "steady curving creepages, hence the tread wear rate.")
+    out.append("- **Straight track** gives no wear at all in this model (a centred wheelset on a perfect rigid "
+               "track has no creepage); the field wheels wear on straights from irregularities and hunting, "
+               "which 002 includes through its track excitation.  This alone makes the model's wear rate a "
+               "curve-only rate spread over the whole mileage.")
+    if bd:
+        out.append(f"- **Worn band.** Simulated {bd[0]:+.0f} … {bd[1]:+.0f} mm vs measured −20 … +25 mm.")
+    out.append("")
+    return "\n".join(out), summary
+
+
+# ---- metro of paper 000 ------------------------------------------------------------------------------
+
+
+def metro(out_root, case):
+    s = load(out_root, case)
+    st1 = rail1(s)
+    wheel = s["report_wheel"]
+    km = [0.0] + [st["mileage_km"] for st in st1]
+    dep = [0.0] + [st["wheels"][wheel]["max_wear_mm"] for st in st1]
+    meas = read_csv("data/measured/metro_wear.csv")
+    out = ["## Metro line of paper 000 (Milan M5): hardness ratio and ambient temperature\n"]
+    out.append(f"Case `config/{case}.yaml`: 4-car articulated metro, S1002 / UNI50 1:20, B6T / R260Mn "
+               f"(Hr = 0.93), μ 0.3, USFD with 000's f(Hr), f(T); {s['campaign_rail_steps'] if 'campaign_rail_steps' in s else len(s.get('rail_steps', []))} "
+               f"rail steps of 0.26 mm × {len(st1)} wheel steps of 0.4 mm (000 §4), monthly temperatures by "
+               f"mileage.  Run time {s['wall_s']:.0f} s; variants {times(out_root, variant_names(out_root, case)):.0f} s.\n")
+    out.append("Variants (same file, `--set`, one rail step): `__by_step` the six monthly temperatures on wheel "
+               "steps 1–6 instead of mileages; `__20C` constant 20 °C (000's reference temperature); "
+               "`__T0`, `__T40`, `__Hr0.93`, `__Hr1.0`, `__Hr1.2` one wheel step at that temperature or hardness "
+               "ratio (20 °C).\n")
+    out.append(f"### Wheel wear depth of the {wheel.replace('_', ' ')} wheel vs mileage (first rail step; "
+               "000 Table 5 mileages, data/measured/metro_wear.csv)\n")
+    out.append("| mileage km | measured mm | simulated mm | error mm |")
+    out.append("|---|---|---|---|")
+    flagged = False
+    for m in meas:
+        sim, flag = sim_at(km, dep, m["mileage_km"])
+        flagged = flagged or bool(flag)
+        me = m["max_wear_mm"]
+        out.append(f"| {m['mileage_km']:.0f} | "
+                   f"{fmt(me) if me is not None else 'not stated'} | {fmt(sim, 2)}{flag} | "
+                   f"{fmt(None if me is None or sim is None else sim - me, 2)}{flag if me is not None else ''} |")
+    out.append("")
+    if flagged:
+        out.append(f"\\* the simulation ends at {km[-1]:.0f} km: extrapolated with the mean rate of the second "
+                   "half of the run; these "
+                   "values only restate the over-predicted wear rate.\n")
+    r3, ex3 = first_reach(km, dep, 3.0)
+    out.append(f"Mileage to 3.0 mm: simulated {kmh(r3)} km{' (extrapolated)' if ex3 else ''}, measured ≈ 75 000 km "
+               f"(factor {ratio(75000, r3)}).\n")
+    out += wheel_step_table(st1, wheel, [
+        ("ambient °C", lambda st, w: fmt(st.get("ambient_temperature_C"), 1)),
+        ("max wear mm", lambda st, w: f"{w['max_wear_mm']:.3f}"),
+        ("zone", lambda st, w: w["wear_zone"].replace("_", " ")), ("Sh", lambda st, w: fmt(w["Sh"])),
+        ("Sd", lambda st, w: fmt(w["Sd"])), ("qR", lambda st, w: fmt(w["qR"]))])
+    # rail
+    rr = s.get("rail_steps") or []
+    rmeas = read_csv("data/measured/metro_rail_wear.csv")
+    if rr:
+        ps = [0.0] + [r["passes_total"] for r in rr]
+        rd = [0.0] + [r["max_wear_mm"] for r in rr]
+        out.append("### Rail wear vs vehicle passes (000 §4: ≈ 0.8 mm after ≈ 20 235 passes, Aug → Oct 2015)\n")
+        out += rail_steps_table(rr)
+        for m in rmeas:
+            reach, ex = first_reach(ps, rd, m["max_wear_mm"])
+            out.append(f"Passes to {m['max_wear_mm']:.1f} mm of rail wear: simulated {kmh(reach)}"
+                       f"{' (extrapolated)' if ex else ''}, measured ≈ {m['passes']:.0f} "
+                       f"(measured / simulated passes {ratio(m['passes'], reach, 2)}).\n")
+    # temperature schedule and constant 20 degC
+    bys = load(out_root, case + "__by_step")
+    c20 = load(out_root, case + "__20C")
+    if bys or c20:
+        out.append("### Effect of the monthly temperature schedule (000 §4, Table 6 → CASES.md monthly means)\n")
+        out.append("The wheel's km in a step scale as 1/f(T) (the factor multiplies its whole wear rate), so the "
+                   "ratio of the by-step run to the 20 °C run is checked step by step against 000's f(20)/f(T) "
+                   "worked by hand (Hr = 280/301).\n")
+        out.append("| wheel step | schedule by mileage: km | °C | by step: km | °C | constant 20 °C: km | "
+                   "km in step, by step / 20 °C | 000: f(20)/f(T) | error |")
+        out.append("|---|---|---|---|---|---|---|---|---|")
+        b1 = rail1(bys) if bys else []
+        c1 = rail1(c20) if c20 else []
+        hr0 = 280.0 / 301.0
+        worst = None
+        for k in range(len(st1)):
+            a = st1[k]
+            b = b1[k] if k < len(b1) else None
+            c = c1[k] if k < len(c1) else None
+            rt = hand = None
+            if b and c and num(b.get("ambient_temperature_C")):
+                rt = b["km_step"] / c["km_step"]
+                hand = f_t_wheel(hr0, 20.0) / f_t_wheel(hr0, b["ambient_temperature_C"])
+                e = abs(rt / hand - 1.0)
+                worst = e if worst is None or e > worst else worst
+            out.append(f"| {a['wheel_step']} | {a['mileage_km']:.0f} | {fmt(a.get('ambient_temperature_C'), 1)} | "
+                       f"{kmh(b['mileage_km'] if b else None)} | {fmt(b.get('ambient_temperature_C') if b else None, 1)} | "
+                       f"{kmh(c['mileage_km'] if c else None)} | {fmt(rt, 4)} | {fmt(hand, 4)} | {pct(rt, hand, 2)} |")
+        out.append("")
+        if worst is not None:
+            out.append(f"Largest deviation of the step ratios from 000's f(T): {100 * worst:.2f} %.\n")
+        if c1 and b1:
+            n = min(len(st1), len(b1), len(c1))
+            out.append(f"After {n} steps: by mileage {pct(st1[n - 1]['mileage_km'], c1[n - 1]['mileage_km'])}, by step "
+                       f"{pct(b1[n - 1]['mileage_km'], c1[n - 1]['mileage_km'])} of the 20 °C mileage.  ")
+            temps = sorted({st.get("ambient_temperature_C") for st in st1 if num(st.get("ambient_temperature_C"))})
+            if len(temps) == 1:
+                out.append(f"The schedule by mileage never leaves its first month ({temps[0]:.1f} °C): the run ends at "
+                           f"{st1[-1]['mileage_km']:.0f} km, before the first change of the schedule.  ")
+            out.append("With Hr = 0.93, 000's f(T) makes the wheel wear faster when it is cold "
+                       f"(f = {f_t_wheel(0.93, 23.5):.3f} at 23.5 °C, {f_t_wheel(0.93, 2.5):.3f} at 2.5 °C).\n")
+    # one-step sensitivities against 000's coefficients worked by hand
+    ref = load(out_root, case + "__Hr0.93")
+    rows = []
+    hr0 = 280.0 / 301.0
+    for nm, hr, T in (("__T0", hr0, 0.0), ("__T40", hr0, 40.0), ("__Hr1.0", 1.0, 20.0), ("__Hr1.2", 1.2, 20.0)):
+        v = load(out_root, case + nm)
+        if v and ref:
+            km_ref = rail1(ref)[0]["km_step"]
+            km_v = rail1(v)[0]["km_step"]
+            hand = (f_hr_wheel(hr0) * f_t_wheel(hr0, 20.0)) / (f_hr_wheel(hr) * f_t_wheel(hr, T))
+            rows.append((nm[2:], hr, T, km_v, km_v / km_ref, hand))
+    if rows and ref:
+        out.append("### One wheel step: ambient temperature and hardness ratio vs 000's f(T), f(Hr)\n")
+        out.append(f"Reference: Hr 0.93, 20 °C, {rail1(ref)[0]['km_step']:.0f} km to 0.4 mm.  'hand' = "
+                   "f_w(0.93) f_w(T=20) / (f_w(Hr) f_w(T)) from 000 Table 3 (a 4.6185, b 3.5597, c 1.6554, "
+                   "K1⁰ 5.1135, m = 0.4671 Hr − 0.5302): the km per step scale as 1/(f(Hr) f(T)) because both "
+                   "factors multiply the wheel's wear rate everywhere.\n")
+        out.append("| variant | Hr | °C | km to 0.4 mm | ratio to reference | hand | error |")
+        out.append("|---|---|---|---|---|---|---|")
+        for nm, hr, T, kv, rt, hand in rows:
+            out.append(f"| {nm} | {hr:.2f} | {T:.0f} | {kv:.0f} | {rt:.4f} | {hand:.4f} | {pct(rt, hand, 2)} |")
+        out.append("")
+    out += figures_md(case, (("wheel_profiles", "wheel profile evolution"), ("wheel_wear", "cumulative wheel wear"),
+                             ("rail_profiles", "rail profile evolution"), ("rail_wear", "rail wear")))
+    out.append(f"All figures of the run: `out/validation/{case}/plots/`.\n")
+    out.append("### Where the model differs from 000, and why\n")
+    out.append(f"- **Wear rate.** {len(st1)} steps of 0.4 mm take {st1[-1]['mileage_km']:.0f} km here; the field wheel "
+               f"reached ≈ 3 mm in ≈ 75 000 km (factor {ratio(75000, r3)} on the mileage to 3 mm).  The line "
+               "(radii 150–600 m, one curve per station interval, 19 stops with 1 m/s² traction and braking) is "
+               "reconstructed from public facts, and every motored wheel wears under traction and braking creep "
+               "at each of the 18 stops; the real M5 layout, its lubrication and the vehicle's suspension are "
+               "not public.  The same over-prediction as on Florence points at the common parts: the "
+               "USFD coefficients (twin-disc data) applied to the whole simulated mileage of curves and stops.  "
+               "No wear constant was changed.")
+    out.append("- **Temperature.** The by-mileage schedule is what 000 does, but the model's mileage is too short "
+               "for the months to change; mapped on the steps, the colder months make the wheel wear faster, "
+               "as 000's f(T) for Hr < 1.13 says.  The size of the effect is exactly 000's f(T) because the "
+               "factor is uniform over the patch (the one-step table).  000's Table 6 temperatures are lost in "
+               "the text; the monthly means are Milan's public ones (CASES.md).")
+    if rr:
+        reach, ex = first_reach([0.0] + [r["passes_total"] for r in rr], [0.0] + [r["max_wear_mm"] for r in rr], 0.8)
+        if num(reach):
+            faster = reach < 20235
+            out.append(f"- **Rail.** 0.8 mm of rail wear takes {reach:.0f} passes here{' (extrapolated)' if ex else ''} "
+                       f"against ≈ 20 235 at 000's site 300 m from Garibaldi: the model wears the rail "
+                       f"{'faster' if faster else 'more slowly'} than measured (factor {ratio(max(reach, 20235), min(reach, 20235))}), "
+                       "but the two are not the same quantity: the model has one rail profile for the whole line "
+                       "and spreads each pass's rail wear over the line length (004 eq. 11), while 000 measured one "
+                       "site 300 m from a station, where the curves, traction and braking concentrate it; the rail "
+                       "law is 000's rail form of f(Hr), f(T) (K1⁰ = 1.8111, a third of the wheel's).")
+    out.append("- **Wheel measurements.** 000 gives the wear depth at the six mileages only in its figures; "
+               "the text states ≈ 3 mm by ≈ 75 000 km, the only number compared here.")
+    out.append("")
+    sm = [("metro (000)", "mileage to 3.0 mm wheel wear", "≈ 75 000 km",
+           f"{kmh(r3)} km" + (" (extrap.)" if ex3 else ""), f"field / model {ratio(75000, r3)}", s["wall_s"])]
+    if rr:
+        reach, ex = first_reach([0.0] + [r["passes_total"] for r in rr], [0.0] + [r["max_wear_mm"] for r in rr], 0.8)
+        sm.append(("metro (000)", "passes to 0.8 mm rail wear", "≈ 20 235",
+                   f"{kmh(reach)}" + (" (extrap.)" if ex else ""), f"field / model {ratio(20235, reach, 2)}", None))
+    if rows:
+        worst = max(abs(rt / hand - 1.0) for _, _, _, _, rt, hand in rows)
+        sm.append(("metro (000)", "km per step vs f(T), f(Hr) by hand", "000 Table 3", f"{len(rows)} variants",
+                   f"max {100 * worst:.2f} %", None))
+    return "\n".join(out), sm
+
+
+# ---- Vietnam HSR (003) -------------------------------------------------------------------------------
+
+
+def vietnam(out_root, case):
+    s = load(out_root, case)
+    st1 = rail1(s)
+    wheel = s["report_wheel"]
+    out = ["## ERRI high-speed vehicle on the Vietnam North–South line (paper 003)\n"]
+    out.append(f"Case `config/{case}.yaml`: 350 km/h on the R 5000 m curve with 100 mm cant deficiency, Archard "
+               f"k 1e−3, H 2943 MPa, μ 0.4, S1002 / UIC60 1:40, {len(st1)} wheel steps of 0.1 mm, rigid track; "
+               f"critical speed by the perturbation method (searched to 720 km/h) and the linear estimate on "
+               f"every step.  Run time {s['wall_s']:.0f} s.\n")
+    out.append("| step | mileage km | max wear mm (all wheels) | report wheel mm | zone | conicity 1 mm | 3 mm | "
+               "V_crit km/h | linear km/h | change of linear |")
+    out.append("|---|---|---|---|---|---|---|---|---|---|")
+    lin0 = None
+    lins = []
+    for st in st1:
+        w = st["wheels"][wheel]
+        i = st.get("indices") or {}
+        con = {c["amplitude_mm"]: c["tan_gamma_e"] for c in i.get("conicity", [])}
+        lin = i.get("critical_speed_linear_kmh")
+        if lin0 is None:
+            lin0 = lin
+        lins.append((i.get("mileage_km"), lin))
+        out.append(f"| {st['wheel_step']} | {st['mileage_km']:.0f} | {st['max_wear_mm']:.3f} | {w['max_wear_mm']:.3f} | "
+                   f"{w['wear_zone'].replace('_', ' ')} | {fmt(con.get(1), 3)} | {fmt(con.get(3), 3)} | "
+                   f"{crit_text(i.get('critical_speed_kmh'), i.get('critical_speed_above_bracket'))} | {kmh(lin)} | "
+                   f"{pct(lin, lin0)} |")
+    out.append("")
+    out.append("Indices are those of the profiles a step ran on (the row's step starts at the previous row's "
+               "mileage).\n")
+    pr = load(out_root, case + "__printed_kxy")
+    v, above, lin = crit_of(pr)
+    if pr:
+        out.append(f"With 003's printed primary kx = ky = 6.17·10⁵ N/m (`__printed_kxy`) the new-wheel vehicle hunts at "
+                   f"{crit_text(v, above)} km/h (linear estimate {kmh(lin)} km/h), far below the 350 km/h it runs at; "
+                   "the vehicle file reads the value as 6.17·10⁶ N/m (see data/vehicles/erri_hsr.yaml).\n")
+    wt = wear_table(out_root, case, step_dir(st1[-1]))
+    dist = None
+    if wt:
+        key = "wear_" + wheel + "_mm"
+        pk = max(wt, key=lambda r: r[key])
+        m = pk[key]
+        fr = zone_max(wt, wheel, lambda q: q["zone"] == 1)
+        fs = [r[key] for r in wt if r["zone"] == 0 and r["y_mm"] >= pk["y_mm"] + 15.0]
+        fsv = max(fs) if fs else None
+        bd = band(wt, wheel, 0.5)
+        dist = (pk["y_mm"], m, fr, fsv, bd)
+        out.append(f"Wear distribution after {st1[-1]['mileage_km']:.0f} km ({wheel.replace('_', ' ')}): deepest "
+                   f"{m:.3f} mm at y = {pk['y_mm']:+.1f} mm from the nominal rolling circle (+ towards the field side); "
+                   f"flange root at most {fmt(fr, 3)} mm ({less(fr, m)} than the peak); 15 mm and more to the field "
+                   f"side of the peak at most {fmt(fsv, 3)} mm ({less(fsv, m)}); half-depth band "
+                   f"{bd[0]:+.0f} … {bd[1]:+.0f} mm (003 §4: wear in the nominal contact region, 40–60 % less "
+                   "towards the flange root and the field side).\n")
+    out += figures_md(case, (("wheel_profiles", "wheel profile evolution"), ("wheel_wear", "cumulative wheel wear")))
+    out.append(f"All figures of the run: `out/validation/{case}/plots/`.\n")
+    changes = [100 * (l / lin0 - 1) for _, l in lins[1:] if num(l) and num(lin0)]
+    out.append("### Where the model differs from 003, and why\n")
+    out.append(f"- **Maximum wear.** The deepest cumulative wear reaches {st1[-1]['max_wear_mm']:.2f} mm after "
+               f"{st1[-1]['mileage_km']:.0f} km; 003 reports 0.2–0.4 mm without the mileage, so only the depth "
+               "range and the location compare.  The steps remove 0.1 mm where the step's wear is deepest, and "
+               "the contact moves on the worn tread, so the cumulative maximum grows more slowly than the steps.")
+    if changes:
+        out.append(f"- **Critical speed.** The linear estimate changes by {changes[0]:+.0f} % after the first step and "
+                   f"ranges {min(changes):+.0f} … {max(changes):+.0f} % of the new value over the run (003: +3–5 % early, "
+                   "then −10–15 %): the same direction early, but larger and without the later fall within "
+                   "these steps.  The two methods disagree on the level: the perturbation runs (3 mm initial "
+                   "offset of every wheelset) decay at every speed up to 720 km/h on every profile, while the "
+                   "linear estimate of the leading bogie (equivalent conicity at 3 mm) is finite; the 1 mm "
+                   "conicity swings from step to step (table), which the linearisation at 3 mm does not see.  "
+                   "003 uses an elastic straight track with "
+                   "irregularities (its Figure 13); here the track is rigid and smooth.")
+    out.append("- **Vehicle data.** 003 Table 2 is the ERRI model of 001 with garbled rows; the primary kx, ky "
+               "exponent was corrected (data file), the geometry, anti-yaw damping (400 kN s/m) and primary "
+               "damping are assumptions.")
+    out.append("")
+    sm = [("Vietnam HSR (003)", "maximum wear depth", "0.2–0.4 mm", f"{st1[-1]['max_wear_mm']:.2f} mm at "
+           f"{st1[-1]['mileage_km']:.0f} km", "in range" if 0.2 <= st1[-1]["max_wear_mm"] <= 0.4 else "outside",
+           s["wall_s"])]
+    if changes:
+        sm.append(("Vietnam HSR (003)", "critical speed change (linear)", "+3…5 %, then −10…15 %",
+                   f"{changes[0]:+.0f} %, then {min(changes):+.0f} … {max(changes):+.0f} %",
+                   "rise as in 003 but larger; no fall" if min(changes) > -5 else "rise and fall", None))
+    return "\n".join(out), sm
+
+
+def florence_summary(out_root, case):
+    s = load(out_root, case)
+    st1 = rail1(s)
+    if not st1:
+        return []
+    last = st1[-1]
+    return [("Florence tram (004)", f"mileage after {last['wheel_step']} wheel steps", "≈ 81 088 km",
+             f"{last['mileage_km']:.0f} km", f"field / model {ratio(81088, last['mileage_km'])}", s["wall_s"])]
+
+
+CASES = ["florence_tram", "erri_tread_brake", "crh2_wuhan_guangzhou", "metro_temperature", "vietnam_hsr"]
+SECTIONS = {"erri_tread_brake": erri, "crh2_wuhan_guangzhou": crh2, "metro_temperature": metro,
+            "vietnam_hsr": vietnam}
+
+
 def main():
     out_root, doc = sys.argv[1], sys.argv[2]
-    cases = sys.argv[3:]
+    cases = sys.argv[3:] or [c for c in CASES if os.path.exists(os.path.join(out_root, c, "summary.json"))]
     parts = ["# Validation against the papers' measurements\n",
              f"Generated by `make validate` (tools/validate.sh) on {datetime.date.today().isoformat()}. "
              "Every table below is recomputed from the runs' `summary.json` and the measured data in "
              "`data/measured/`; nothing is typed in by hand except the papers' reference numbers quoted in the "
-             "'paper' columns.\n"]
+             "'paper' columns.  Run times are wall times on the 2-core machine, measured while the cases "
+             "ran side by side (docs/performance.md has the timings of the main job alone).\n"]
+    summary = []
+    body = []
     for c in cases:
         path = os.path.join(out_root, c, "summary.json")
         if not os.path.exists(path):
             continue
         if c.startswith("florence"):
             text, _ = florence(out_root, c)
+            summary += florence_summary(out_root, c)
+        elif c in SECTIONS:
+            text, sm = SECTIONS[c](out_root, c)
+            summary += sm
         else:
             s = json.load(open(path))
             text = f"## {c}\n\nRun time {s['wall_s']:.0f} s.\n"
-        parts.append(text)
+        body.append(text)
         notes_case = os.path.join("docs", "notes", c + ".md")
         if os.path.exists(notes_case):
-            parts.append(open(notes_case).read())
+            body.append(open(notes_case).read())
+    if summary:
+        parts.append("## Summary\n")
+        parts.append("| case | quantity | paper / field | railwear | comparison | run time s |")
+        parts.append("|---|---|---|---|---|---|")
+        for case, q, p, r, e, t in summary:
+            parts.append(f"| {case} | {q} | {p} | {r} | {e} | {fmt(t, 0) if num(t) else ''} |")
+        parts.append("")
+        parts.append("The model over-predicts the wear rate on every case with measured mileages; the wear "
+                     "constants are the papers' and were not tuned.  Each section says where and why.\n")
+    parts += body
     notes = "docs/validation_notes.md"
     if os.path.exists(notes):
         parts.append(open(notes).read())

@@ -14,6 +14,10 @@
 # bogie 0.6 m), air-spring stiffnesses kx = ky 0.16 MN/m, kz 0.43 MN/m per bogie
 # side, secondary lateral damper 32 kN s/m, primary longitudinal / lateral damping
 # 15 / 2 kN s/m, anti-yaw dampers 250 kN s/m at y = +-1.25 m, running resistance.
+# The new-wheel critical speed depends strongly on the assumed anti-yaw damping
+# (docs/validation.md, ERRI section: from about 160 km/h without dampers to above
+# 720 km/h at 250 kN s/m); 001's 97 m/s (349 km/h) falls where the perturbation
+# search jumps (near 140 kN s/m), so the damping is NOT calibrated to it.
 name: erri_wagon
 description: ERRI wagon (001 Table 1; geometry and dampers assumed, see header)
 resistance_a: 1500

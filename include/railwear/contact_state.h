@@ -38,6 +38,7 @@ typedef struct rw_contact_state {
     double G;             /* combined shear modulus, Pa */
     double nu;            /* Poisson ratio */
     double temperature;   /* wheel tread temperature, deg C */
+    double density;       /* wheel steel density at `temperature`, kg/m^3 (0: the wheel material's) */
 } rw_contact_state;
 
 /* A consumer of contact states (wear / RCF accumulators, writers, statistics).

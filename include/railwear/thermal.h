@@ -49,7 +49,8 @@
  *
  * THE SINK WRAPPER.  rw_thermal_sink() returns a sink that, for each contact state
  * of the dynamics, advances that wheel's column over the previous sample, then
- * forwards a copy with temperature = tread surface temperature, G and nu at it:
+ * forwards a copy with temperature = tread surface temperature, G, nu and the wheel
+ * density rho(T) at it (for the wear law's mass -> depth, 002 eq. 20):
  *   dynamics -> rw_thermal sink -> damage sink.
  * The damage sink's RW_WEARACC_T_CONTACT then feeds this temperature to the wear law:
  * harmless for "usfd" (no temperature term), but 000's f(T) of "usfd_hr_temp" is an
@@ -233,7 +234,8 @@ double rw_thermal_surface(const rw_thermal *th, int wheel);          /* degC */
 const rw_thermal_column *rw_thermal_wheel_column(const rw_thermal *th, int wheel);
 const rw_thermal_wheel_stats *rw_thermal_stats(const rw_thermal *th, int wheel);
 
-/* Fill s->temperature, s->G, s->nu from a tread temperature T (degC). */
+/* Fill s->temperature, s->G, s->nu and s->density (wheel steel) from a tread
+ * temperature T (degC). */
 void rw_thermal_fill_state(const rw_thermal *th, rw_contact_state *s, double T);
 
 /* The wrapper sink (push = rw_thermal_push, ctx = th) forwarding to `next`

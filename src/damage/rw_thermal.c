@@ -623,6 +623,7 @@ void rw_thermal_fill_state(const rw_thermal *th, rw_contact_state *s, double T)
     double nuw = rw_thermal_poisson(th->wm->poisson, p->nu_slope, T);
     double Gw = th->wm->youngs_modulus * rw_thermal_kE(T) / (2.0 * (1.0 + nuw));
     s->temperature = T;
+    s->density = rw_thermal_density(th->wm->density, T); /* wear mass -> depth (001 §4.2) */
     if (p->modulus == RW_THERMAL_MODULUS_PAIR && th->rm) {
         double Tr = p->rail_temperature;
         double nur = rw_thermal_poisson(th->rm->poisson, p->nu_slope, Tr);

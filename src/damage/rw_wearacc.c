@@ -310,7 +310,9 @@ int rw_wearacc_push_grid(rw_wearacc *a, const rw_contact_state *st, const rw_fas
     const double w = a->weight;
     const double T = temperature_of(a, st);
     rw_wearlaw_eval ew, er;
-    RW_CHECK(rw_wearlaw_eval_init(&ew, &a->wm->wear, a->wm->density, a->hr, T));
+    /* wheel density at the tread temperature when the thermal sink set it (001 §4.2) */
+    const double rho_w = st->density > 0.0 ? st->density : a->wm->density;
+    RW_CHECK(rw_wearlaw_eval_init(&ew, &a->wm->wear, rho_w, a->hr, T));
     RW_CHECK(rw_wearlaw_eval_init(&er, &a->rm->wear, a->rm->density, a->hr, T));
     rw_wearlaw_rates(&ew, nc, ws->pn, ws->px, ws->py, ws->sx, ws->sy, st->V, a->rate_w);
     rw_wearlaw_rates(&er, nc, ws->pn, ws->px, ws->py, ws->sx, ws->sy, st->V, a->rate_r);
