@@ -35,6 +35,9 @@ campaign:
   rail_steps: 5
   rail_step_depth: 0.8    # mm, 004 Table 6
   sample_distance: 0.5    # m
+  sub_sample_distance: 0.01  # m: flange impacts (integrator steps < 1 cm, about a contact-patch
+                          # length) streamed at 1 cm instead of one state per 0.5 m; without it the
+                          # mileage of a step moves by 15 % when the sampling halves (docs/performance.md)
   report_wheel: leading_left
 
 dynamics:

@@ -236,36 +236,57 @@ static void test_balance_speed(void **state)
 
 /* ---- convergence ---------------------------------------------------------------------- */
 
-static void work_run(double hmax, double ds, double rtol, double out[2])
+/* A damped free wheelset on a cone (yaw damper to a carrier), started 1 or 3 mm off
+ * centre on `straight` m of track and optionally a curve; the run's states go to
+ * `sink` (may be NULL); returns the frictional work of both wheels, J. */
+typedef struct cone_run {
+    double lambda, straight, R, curve, cant, V; /* geometry and speed */
+    double h_max, sample, rtol, sub, y0;        /* options and initial shift */
+} cone_run;
+
+static double run_on_cone(const cone_run *cr, const rw_contact_sink *sink, double st[4], size_t *sub_sampled,
+                          double work[2])
 {
     const double r0 = 0.46;
-    rw_dyn_cone cone = {r0, 0.15, 0.75, 1.0 / 0.3, 1.0 / 0.3};
+    rw_dyn_cone cone = {r0, cr->lambda, 0.75, 1.0 / 0.3, 1.0 / 0.3};
     rw_vehicle *v = free_wheelset(1500, 700, r0, 0, 2e4);
-    rw_line *L = simple_line(30, 200, 60, 0.05, 8.0);
+    rw_line *L = simple_line(cr->straight, cr->R, cr->curve, cr->cant, cr->V);
     rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-    o.h_max = hmax;
-    o.sample_distance = ds;
-    o.rtol = rtol;
+    o.h_max = cr->h_max;
+    o.sample_distance = cr->sample;
+    o.rtol = cr->rtol;
+    o.sub_sample_distance = cr->sub;
     rw_dynamics *d = NULL;
     assert_int_equal(rw_dynamics_new(&d, v, L, NULL, &o), 0);
     rw_dynamics_set_geometry_fn(d, 0, rw_dyn_cone_lookup, &cone);
-    rw_dynamics_set_initial(d, 0, 1e-3, 0, 0, 0);
-    int rc = rw_dynamics_run(d, NULL, NULL, NULL);
+    rw_dynamics_set_initial(d, 0, cr->y0, 0, 0, 0);
+    int rc = rw_dynamics_run(d, sink, NULL, NULL);
     if (rc < 0)
         fail_msg("run: %s", rw_error_message());
-    out[0] = rw_dynamics_wheel_work(d, 0);
-    out[1] = rw_dynamics_wheel_work(d, 1);
+    if (st)
+        rw_dynamics_body_state(d, 0, st);
+    if (sub_sampled)
+        *sub_sampled = rw_dynamics_stats(d)->sub_sampled;
+    double w[2] = {rw_dynamics_wheel_work(d, 0), rw_dynamics_wheel_work(d, 1)};
+    if (work)
+        memcpy(work, w, sizeof w);
     rw_dynamics_free(d);
     rw_line_free(L);
     rw_vehicle_free(v);
+    return w[0] + w[1];
 }
 
 static void test_step_convergence(void **state)
 {
     (void)state;
+    cone_run c1 = {0.15, 30, 200, 60, 0.05, 8.0, 0.02, 0.5, 1e-3, 0.0, 1e-3};
+    cone_run c2 = c1;
+    c2.h_max = 0.01;
+    c2.sample = 0.25;
+    c2.rtol = 5e-4;
     double w1[2], w2[2];
-    work_run(0.02, 0.5, 1e-3, w1);
-    work_run(0.01, 0.25, 5e-4, w2);
+    run_on_cone(&c1, NULL, NULL, NULL, w1);
+    run_on_cone(&c2, NULL, NULL, NULL, w2);
     for (int i = 0; i < 2; i++) {
         printf("wheel %d creep work: %.4f J (h 20 ms, ds 0.5 m) vs %.4f J (halved): %.3f %%\n", i, w1[i], w2[i],
                100 * (w1[i] - w2[i]) / w2[i]);
@@ -314,6 +335,53 @@ static void test_sink_stream(void **state)
     rw_dynamics_free(d);
     rw_line_free(L);
     rw_vehicle_free(v);
+}
+
+/* Sub-sampled streaming (sub_sample_distance > 0): the integrator takes its own
+ * steps, so the trajectory is the same for any sampling distance (bit for bit); the
+ * states stand for exactly the distance travelled; an interval with several steps
+ * is streamed as its sub-intervals; and on a smooth (damped Klingel) motion the
+ * frictional work integrated from the interpolated states matches a run that lands
+ * on samples 10 times denser. */
+static double run_cone(double sample, double sub, counter *k, double st[4], size_t *sub_sampled)
+{
+    cone_run cr = {0.05, 100, 0, 0, 0, 5.0, 0.02, sample, 1e-3, sub, 3e-3};
+    rw_contact_sink sink = {count_push, k};
+    return run_on_cone(&cr, &sink, st, sub_sampled, NULL);
+}
+
+static void test_sub_sampling(void **state)
+{
+    (void)state;
+    double a[4], b[4], c[4];
+    size_t na, nb, nc;
+    counter ka = {0, {0, 0}, 0}, kb = {0, {0, 0}, 0}, kc = {0, {0, 0}, 0}, kr = {0, {0, 0}, 0};
+    double wa = run_cone(0.5, 0.01, &ka, a, &na);
+    double wb = run_cone(0.25, 0.01, &kb, b, &nb);
+    /* same trajectory, whatever the sampling: the runs end at the same time (the last
+     * sub-interval middle, 5 mm before the end) in the same state, bit for bit */
+    for (int i = 0; i < 4; i++)
+        assert_true(a[i] == b[i]);
+    assert_int_equal(ka.bad + kb.bad, 0);
+    assert_close(ka.ds_sum[0], 100.0, 1e-12, 0);
+    assert_close(kb.ds_sum[1], 100.0, 1e-12, 0);
+    /* steps of at most h_max = 20 ms at 5 m/s: every 0.5 m interval takes >= 5 steps, so
+     * with sub-intervals of 0.25 m (m = 2) every interval is streamed as 2 states */
+    double wc = run_cone(0.5, 0.25, &kc, c, &nc);
+    assert_int_equal(nc, 200);
+    assert_int_equal(kc.n, 2 * 2 * 200);
+    assert_close(kc.ds_sum[0], 100.0, 1e-12, 0);
+    /* reference: the classic mode landing every 0.05 m */
+    double ref[4];
+    size_t nr;
+    double wr = run_cone(0.05, 0.0, &kr, ref, &nr);
+    assert_int_equal(nr, 0);
+    printf("frictional work: sub-sampled 0.5 m %.6g J, 0.25 m %.6g J, 0.5 m / 2 %.6g J; landing on 0.05 m %.6g J\n",
+           wa, wb, wc, wr);
+    assert_close(wa, wr, 0.005, 0);
+    assert_close(wb, wr, 0.005, 0);
+    assert_close(wc, wr, 0.005, 0);
+    assert_close(a[0], ref[0], 0, 2e-6); /* final lateral shift, m: the landing only perturbs the steps */
 }
 
 /* the inline SHE law equals creep.h's */
@@ -455,6 +523,7 @@ int main(void)
         cmocka_unit_test(test_balance_speed),
         cmocka_unit_test(test_step_convergence),
         cmocka_unit_test(test_sink_stream),
+        cmocka_unit_test(test_sub_sampling),
         cmocka_unit_test(test_she_matches_creep_module),
         cmocka_unit_test(test_flange_tip_running),
         cmocka_unit_test(test_options_schema),

@@ -22,4 +22,10 @@ const char *rw_cli_value(int argc, char **argv, int *i);
  * RW_EUSAGE with a message when the text is malformed or there are too many. */
 int rw_cli_add_override(rw_cfg_override *ovr, size_t *n, rw_cli_set_storage storage, const char *text);
 
+/* Print "railwear CMD: error: <the last error>" to stderr; the exit status of rc. */
+int rw_cli_fail(const char *cmd, int rc);
+
+/* Print "railwear CMD: error: MSG ARG" and the --help hint to stderr; returns 1. */
+int rw_cli_usage_error(const char *cmd, const char *msg, const char *arg);
+
 #endif

@@ -31,8 +31,10 @@ typedef enum {
 
 enum {
     RW_CFG_REQUIRED = 1u << 0, /* must be given (def is ignored) */
-    RW_CFG_OPTIONAL = 1u << 1  /* may be absent; no default applied (SECTION: zero-filled,
+    RW_CFG_OPTIONAL = 1u << 1, /* may be absent; no default applied (SECTION: zero-filled,
                                   then its own defaults) */
+    RW_CFG_NOHASH = 1u << 2    /* cannot change a result (checks, reporting): left out of
+                                  rw_cfg_hash, so --resume and the run cache accept a change */
 };
 
 struct rw_cfg_schema;
@@ -94,7 +96,8 @@ void rw_cfg_free(const rw_cfg_schema *schema, void *obj);
 /* Print the schema as text (--help-config) or Markdown (docs/config.md). */
 void rw_cfg_print_help(FILE *out, const rw_cfg_schema *schema, int markdown);
 
-/* FNV-1a 64-bit hash of the fully resolved configuration (for run.json). */
+/* FNV-1a 64-bit hash of the fully resolved configuration (for run.json), keys
+ * flagged RW_CFG_NOHASH left out. */
 unsigned long long rw_cfg_hash(const rw_cfg_schema *schema, const void *obj);
 
 #endif

@@ -25,7 +25,10 @@
  *
  * Output: every `sample_distance` metres of travel of the vehicle reference,
  * one rw_contact_state per wheel and contact point is pushed to the sink
- * (contact_state.h), ds = the distance that sample stands for.
+ * (contact_state.h), ds = the distance that sample stands for.  With
+ * `sub_sample_distance` > 0 the states are interpolated between the integrator's
+ * own steps (the trajectory does not depend on the sampling) and an interval in
+ * which the steps are shorter than it on average is pushed as its sub-intervals.
  * Frames of the states: contact_state.h (y towards the field side of each
  * rail; wheel = 2 * pair + side, side 0 left). */
 #ifndef RAILWEAR_DYNAMICS_H
@@ -61,11 +64,19 @@ typedef struct rw_dyn_options {
      * Default 40 MN/m, 100 kN s/m (docs/dynamics.md: it damps the flange-contact
      * modes that a rigid rail leaves at ~250 Hz with saturated creep). */
     double k_rail, c_rail;
+    /* m; 0 (default): the integrator lands on the middle of every sample interval,
+     * whose state stands for it.  > 0: the integrator takes its own steps, the
+     * samples are interpolated between them, and an interval in which the steps
+     * average less than this is sampled at sub-intervals of about this length. */
+    double sub_sample_distance;
 } rw_dyn_options;
+
+/* Smallest non-zero sub_sample_distance, m (bounds the sub-sample buffers). */
+#define RW_DYN_SUB_SAMPLE_MIN 1e-3
 
 #define RW_DYN_OPTIONS_INIT                                                                   \
     { 0.5, "she", "msbdf", 1e-3, 1e-5, 1e-4, 0.02, 0.5, 2.1e11, 0.28, 20.0, 0.0, 0.0, 0.02, \
-      1e8, NULL, 4e7, 1e5 }
+      1e8, NULL, 4e7, 1e5, 0.0 }
 
 /* YAML schema of the options (a case's `dynamics:` section); strings are
  * owned by the loaded struct (free with rw_cfg_free(&rw_dyn_options_schema, &o)).
@@ -115,6 +126,7 @@ typedef struct rw_dyn_stats {
     double distance;     /* m travelled */
     double wall_time;    /* s */
     size_t rhs_evals, jac_evals, samples;
+    size_t sub_sampled;  /* sample intervals taken at their sub-intervals */
     size_t steps, failed_steps; /* of the adaptive stepper */
     double cpu_time;     /* s of processor time of the run */
 } rw_dyn_stats;
@@ -189,5 +201,9 @@ int rw_dynamics_set_rail_compliance(rw_dynamics *dyn, double k_rail, double c_ra
 
 /* Names of the available steppers, NULL-terminated. */
 extern const char *const rw_dyn_stepper_names[];
+
+/* RW_EINPUT naming `where` unless `stepper` is one of rw_dyn_stepper_names and
+ * `creep_law` one of rw_creep_laws. */
+int rw_dyn_check_names(const char *stepper, const char *creep_law, const char *where);
 
 #endif

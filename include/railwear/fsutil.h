@@ -41,6 +41,11 @@ void rw_atomic_abort(rw_atomic_file *f);
 /* Write a whole buffer atomically. */
 int rw_atomic_write(const char *path, const void *data, size_t n);
 
+/* Read fp to its end into a malloc'd, NUL-terminated buffer (*len bytes before
+ * the NUL).  Stops once more than `limit` bytes are read (0: no limit); the
+ * caller compares *len with it.  NULL when out of memory; check ferror(fp). */
+char *rw_read_stream(FILE *fp, size_t limit, size_t *len);
+
 /* Registry of files written during this run (thread-safe). */
 int rw_registry_add(const char *path);
 size_t rw_registry_count(void);

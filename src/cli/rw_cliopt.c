@@ -1,6 +1,7 @@
 /* railwear — command-line helpers shared by the subcommands (see cliopt.h). */
 #include "railwear/cliopt.h"
 
+#include <stdio.h>
 #include <string.h>
 
 #include "railwear/error.h"
@@ -30,4 +31,16 @@ int rw_cli_add_override(rw_cfg_override *ovr, size_t *n, rw_cli_set_storage stor
     RW_CHECK(rw_cfg_parse_override(text, &ovr[*n], storage[*n], sizeof storage[0]));
     (*n)++;
     return 0;
+}
+
+int rw_cli_fail(const char *cmd, int rc)
+{
+    fprintf(stderr, "railwear %s: error: %s\n", cmd, rw_error_message());
+    return rw_error_exit_status(rc);
+}
+
+int rw_cli_usage_error(const char *cmd, const char *msg, const char *arg)
+{
+    fprintf(stderr, "railwear %s: error: %s%s\nTry 'railwear %s --help'.\n", cmd, msg, arg ? arg : "", cmd);
+    return 1;
 }

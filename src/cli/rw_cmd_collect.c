@@ -71,15 +71,6 @@ static void print_usage(FILE *out)
             "  railwear collect out/sweep --out out/sweep/collect.csv\n");
 }
 
-static char *dup_s(const char *s)
-{
-    size_t n = strlen(s);
-    char *d = malloc(n + 1);
-    if (d)
-        memcpy(d, s, n + 1);
-    return d;
-}
-
 /* ---------------------------------------------------------------- JSON via libyaml */
 
 typedef struct cl_doc {
@@ -198,10 +189,10 @@ static int read_task(cl_task *t, const char *dir)
         rc = RW_ERROR(RW_EINPUT, "%s: not a task.json of railwear (name, sweep_hash, index, count, overrides)", path);
         goto cleanup;
     }
-    t->name = dup_s(name);
-    t->sweep_hash = dup_s(hash);
+    t->name = strdup(name);
+    t->sweep_hash = strdup(hash);
     const char *sw = get_text(&d, d.root, "sweep");
-    t->sweep = dup_s(sw ? sw : "?");
+    t->sweep = strdup(sw ? sw : "?");
     size_t n = (size_t)(ov->data.sequence.items.top - ov->data.sequence.items.start);
     t->ov = calloc(n ? n : 1, sizeof *t->ov);
     if (!t->name || !t->sweep_hash || !t->sweep || !t->ov) {
@@ -215,8 +206,8 @@ static int read_task(cl_task *t, const char *dir)
             rc = RW_ERROR(RW_EINPUT, "%s: overrides[%zu]: expected {key, value}", path, i);
             goto cleanup;
         }
-        t->ov[i].key = dup_s(k);
-        t->ov[i].value = dup_s(v);
+        t->ov[i].key = strdup(k);
+        t->ov[i].value = strdup(v);
         t->nov = i + 1;
         if (!t->ov[i].key || !t->ov[i].value) {
             rc = RW_ERROR(RW_ENOMEM, "out of memory");
@@ -314,7 +305,7 @@ static int add_dir(cl_set *s, const char *dir)
             }
             names = nn;
         }
-        if (!(names[n] = dup_s(sub))) {
+        if (!(names[n] = strdup(sub))) {
             rc = RW_ERROR(RW_ENOMEM, "out of memory");
             goto cleanup;
         }

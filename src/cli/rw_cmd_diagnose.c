@@ -60,14 +60,12 @@ static void usage(FILE *fp)
 
 static int fail(int rc)
 {
-    fprintf(stderr, "railwear diagnose: error: %s\n", rw_error_message());
-    return rw_error_exit_status(rc);
+    return rw_cli_fail("diagnose", rc);
 }
 
 static int usage_error(const char *msg, const char *arg)
 {
-    fprintf(stderr, "railwear diagnose: error: %s%s\nTry 'railwear diagnose --help'.\n", msg, arg ? arg : "");
-    return 1;
+    return rw_cli_usage_error("diagnose", msg, arg);
 }
 
 static void list_effects(FILE *fp)

@@ -46,14 +46,12 @@ static void usage(FILE *fp)
 
 static int fail(int rc)
 {
-    fprintf(stderr, "railwear synth: error: %s\n", rw_error_message());
-    return rw_error_exit_status(rc);
+    return rw_cli_fail("synth", rc);
 }
 
 static int usage_error(const char *msg, const char *arg)
 {
-    fprintf(stderr, "railwear synth: error: %s%s\nTry 'railwear synth --help'.\n", msg, arg ? arg : "");
-    return 1;
+    return rw_cli_usage_error("synth", msg, arg);
 }
 
 int rw_cmd_synth(int argc, char **argv)

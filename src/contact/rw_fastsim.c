@@ -164,6 +164,58 @@ static inline double cell_sf(double ex, double ey, double wx, double wy, double 
     return V * sqrt(r2);
 }
 
+/* Per-strip quantities of a block of strips, one entry per lane. */
+typedef struct strip_lanes {
+    double *px, *py, *wx, *wyA, *wyB, *sf, *ex, *eyA, *eyB, *lo2, *hi2;
+    size_t *base;
+} strip_lanes;
+
+/* Lane l of a block: strip j's traction increments, rigid slips and L bounds, and
+ * its first cell, a half step from the leading edge with the rigid slip at its
+ * midpoint (stick or slip as in the march). */
+static inline void strip_start(rw_fastsim_ws *restrict ws, const double *restrict shape, int j, int l,
+                               int cell_L, const march_coef *restrict k, const strip_lanes *a)
+{
+    double *restrict PX = ws->px, *restrict PY = ws->py;
+    double *restrict SX = ws->sx, *restrict SY = ws->sy;
+    unsigned char *restrict ST = ws->stick;
+    const double y = ws->y[j], aj = ws->ha[j], dx = ws->dx[j];
+    const size_t c = (size_t)j * (size_t)ws->nx;
+    a->base[l] = c;
+    a->wx[l] = (k->kx0 + k->kxy * y) * dx;
+    a->wyA[l] = (k->ky0 + k->kyx * aj) * dx;
+    a->wyB[l] = k->kyx * dx * dx;
+    a->sf[l] = k->LV / dx;
+    a->ex[l] = k->xi - k->phi * y;
+    a->eyA[l] = k->eta + k->phi * aj;
+    a->eyB[l] = k->phi * dx;
+    a->lo2[l] = k->Lmin / dx * (k->Lmin / dx);
+    a->hi2[l] = k->Lmax / dx * (k->Lmax / dx);
+    const double ax = -0.5 * a->wx[l];
+    const double ay = -0.5 * dx * (k->ky0 + k->kyx * (aj - 0.25 * dx));
+    const double g = k->gm * shape[c];
+    const double q = ax * ax + ay * ay;
+    if (q > g * g) {
+        double r = g / sqrt(q), s2 = 2.0 * a->sf[l];
+        if (cell_L)
+            s2 = 2.0 * cell_sf(a->ex[l], a->eyA[l] - 0.25 * a->eyB[l], a->wx[l], 2.0 * ay, k->V, a->lo2[l],
+                               a->hi2[l]);
+        a->px[l] = ax * r;
+        a->py[l] = ay * r;
+        SX[c] = s2 * (a->px[l] - ax);
+        SY[c] = s2 * (a->py[l] - ay);
+        ST[c] = 0;
+    } else {
+        a->px[l] = ax;
+        a->py[l] = ay;
+        SX[c] = 0.0;
+        SY[c] = 0.0;
+        ST[c] = 1;
+    }
+    PX[c] = a->px[l];
+    PY[c] = a->py[l];
+}
+
 /* March strips j0 .. j0+nl-1 (Coulomb friction).  Inlined with constant nl so
  * the lane loops unroll into independent chains. */
 static inline __attribute__((always_inline)) void
@@ -178,46 +230,12 @@ march_block(rw_fastsim_ws *restrict ws, const double *restrict shape, int j0, co
     double ex[LANES], eyA[LANES], eyB[LANES], lo2[LANES], hi2[LANES];
     const double *restrict sh[LANES];
     size_t base[LANES];
+    const strip_lanes lanes = {px, py, wx, wyA, wyB, sf, ex, eyA, eyB, lo2, hi2, base};
 
 #pragma GCC unroll 4
     for (int l = 0; l < nl; l++) {
-        int j = j0 + l;
-        double y = ws->y[j], aj = ws->ha[j], dx = ws->dx[j];
-        base[l] = (size_t)j * nx;
+        strip_start(ws, shape, j0 + l, l, cell_L, k, &lanes);
         sh[l] = shape + base[l];
-        wx[l] = (k->kx0 + k->kxy * y) * dx;
-        wyA[l] = (k->ky0 + k->kyx * aj) * dx;
-        wyB[l] = k->kyx * dx * dx;
-        sf[l] = k->LV / dx;
-        ex[l] = k->xi - k->phi * y;
-        eyA[l] = k->eta + k->phi * aj;
-        eyB[l] = k->phi * dx;
-        lo2[l] = k->Lmin / dx * (k->Lmin / dx);
-        hi2[l] = k->Lmax / dx * (k->Lmax / dx);
-        /* first cell: half step from the leading edge, rigid slip at its midpoint */
-        double ax = -0.5 * wx[l];
-        double ay = -0.5 * dx * (k->ky0 + k->kyx * (aj - 0.25 * dx));
-        double g = k->gm * sh[l][0];
-        double q = ax * ax + ay * ay;
-        size_t c = base[l];
-        if (q > g * g) {
-            double r = g / sqrt(q), s2 = 2.0 * sf[l];
-            if (cell_L)
-                s2 = 2.0 * cell_sf(ex[l], eyA[l] - 0.25 * eyB[l], wx[l], 2.0 * ay, k->V, lo2[l], hi2[l]);
-            px[l] = ax * r;
-            py[l] = ay * r;
-            SX[c] = s2 * (px[l] - ax);
-            SY[c] = s2 * (py[l] - ay);
-            ST[c] = 0;
-        } else {
-            px[l] = ax;
-            py[l] = ay;
-            SX[c] = 0.0;
-            SY[c] = 0.0;
-            ST[c] = 1;
-        }
-        PX[c] = px[l];
-        PY[c] = py[l];
     }
     for (int i = 1; i < nx; i++) {
         double di = (double)i;
@@ -269,44 +287,9 @@ static void march_block_sse2(rw_fastsim_ws *restrict ws, const double *restrict 
     double px[BLK], py[BLK], wx[BLK], wyA[BLK], wyB[BLK], sf[BLK];
     double ex[BLK], eyA[BLK], eyB[BLK], lo2[BLK], hi2[BLK];
     size_t base[BLK];
-    for (int l = 0; l < BLK; l++) {
-        int j = j0 + l;
-        double y = ws->y[j], aj = ws->ha[j], dx = ws->dx[j];
-        base[l] = (size_t)j * nx;
-        wx[l] = (k->kx0 + k->kxy * y) * dx;
-        wyA[l] = (k->ky0 + k->kyx * aj) * dx;
-        wyB[l] = k->kyx * dx * dx;
-        sf[l] = k->LV / dx;
-        ex[l] = k->xi - k->phi * y;
-        eyA[l] = k->eta + k->phi * aj;
-        eyB[l] = k->phi * dx;
-        lo2[l] = k->Lmin / dx * (k->Lmin / dx);
-        hi2[l] = k->Lmax / dx * (k->Lmax / dx);
-        /* first cell: half step (as in march_block) */
-        double ax = -0.5 * wx[l];
-        double ay = -0.5 * dx * (k->ky0 + k->kyx * (aj - 0.25 * dx));
-        double g = k->gm * shape[base[l]];
-        double q = ax * ax + ay * ay;
-        size_t c = base[l];
-        if (q > g * g) {
-            double r = g / sqrt(q), s2 = 2.0 * sf[l];
-            if (cell_L)
-                s2 = 2.0 * cell_sf(ex[l], eyA[l] - 0.25 * eyB[l], wx[l], 2.0 * ay, k->V, lo2[l], hi2[l]);
-            px[l] = ax * r;
-            py[l] = ay * r;
-            SX[c] = s2 * (px[l] - ax);
-            SY[c] = s2 * (py[l] - ay);
-            ST[c] = 0;
-        } else {
-            px[l] = ax;
-            py[l] = ay;
-            SX[c] = 0.0;
-            SY[c] = 0.0;
-            ST[c] = 1;
-        }
-        PX[c] = px[l];
-        PY[c] = py[l];
-    }
+    const strip_lanes lanes = {px, py, wx, wyA, wyB, sf, ex, eyA, eyB, lo2, hi2, base};
+    for (int l = 0; l < BLK; l++)
+        strip_start(ws, shape, j0 + l, l, cell_L, k, &lanes);
     __m128d vpx[BLK / 2], vpy[BLK / 2], vwx[BLK / 2], vwyA[BLK / 2], vwyB[BLK / 2], vsf[BLK / 2], vex[BLK / 2], veyA[BLK / 2], veyB[BLK / 2], vlo[BLK / 2], vhi[BLK / 2];
 #pragma GCC unroll 8
     for (int h = 0; h < BLK / 2; h++) {

@@ -20,6 +20,7 @@
 #include <yaml.h>
 
 #include "railwear/error.h"
+#include "railwear/fsutil.h"
 
 #define KP_MAX 512   /* longest key path kept in messages */
 #define LOC_MAX 1200 /* "file:line:column" or "--set path=value" */
@@ -410,24 +411,8 @@ static int read_file(const char *path, char **out, size_t *len, int *err)
         *err = errno;
         return -1;
     }
-    size_t cap = 4096, n = 0;
-    char *buf = malloc(cap);
-    while (buf) {
-        if (n + 1024 > cap) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n - 1, fp);
-        n += got;
-        if (got == 0 || n > CFG_MAX_FILE)
-            break;
-    }
+    size_t n = 0;
+    char *buf = rw_read_stream(fp, CFG_MAX_FILE, &n);
     int bad = ferror(fp);
     fclose(fp);
     if (buf && !bad && n > CFG_MAX_FILE) {
@@ -440,7 +425,6 @@ static int read_file(const char *path, char **out, size_t *len, int *err)
         free(buf);
         return -1;
     }
-    buf[n] = '\0';
     *out = buf;
     *len = n;
     return 0;
@@ -1561,6 +1545,8 @@ static void hash_obj(unsigned long long *h, const rw_cfg_schema *s, const void *
     for (size_t i = 0; i < s->nkeys; i++) {
         const rw_cfg_key *k = &s->keys[i];
         const char *base = obj;
+        if (k->flags & RW_CFG_NOHASH)
+            continue;
         fnv(h, k->name, strlen(k->name) + 1);
         switch (k->type) {
         case RW_CFG_DOUBLE:

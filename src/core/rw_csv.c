@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "railwear/error.h"
+#include "railwear/fsutil.h"
 
 static int io_ok(FILE *fp) { return ferror(fp) ? RW_ERROR(RW_EIO, "cannot write CSV output") : 0; }
 
@@ -255,32 +256,15 @@ int rw_csv_read(const char *path, size_t min_cols, rw_csv_table *out)
         return RW_ERROR(e == ENOENT ? RW_EINPUT : e == ENOMEM ? RW_ENOMEM : RW_EIO, "cannot open '%s': %s", path,
                         strerror(e));
     }
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
+    size_t n = 0;
+    char *buf = rw_read_stream(fp, 0, &n);
     int rc = 0;
-    while (buf) {
-        if (n + 1 >= cap) {
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                buf = NULL;
-                break;
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n - 1, fp);
-        n += got;
-        if (got == 0)
-            break;
-    }
     if (!buf)
         rc = RW_ERROR(RW_ENOMEM, "out of memory reading '%s'", path);
     else if (ferror(fp))
         rc = RW_ERROR(RW_EIO, "cannot read '%s': %s", path, strerror(errno));
     fclose(fp);
     if (rc == 0) {
-        buf[n] = '\0';
         /* A NUL byte would end the text early and the rest would be ignored. */
         const char *nul = memchr(buf, '\0', n);
         if (nul) {

@@ -296,3 +296,28 @@ int rw_run_manifest_write(const char *dir, const rw_run_info *info)
     }
     return rw_atomic_commit(&f);
 }
+
+char *rw_read_stream(FILE *fp, size_t limit, size_t *len)
+{
+    size_t cap = 1 << 14, n = 0;
+    char *buf = malloc(cap);
+    while (buf) {
+        if (n + 1024 > cap) {
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                free(buf);
+                return NULL;
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n - 1, fp);
+        n += got;
+        if (got == 0 || (limit && n > limit))
+            break;
+    }
+    if (buf)
+        buf[n] = '\0';
+    *len = n;
+    return buf;
+}

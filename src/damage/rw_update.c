@@ -155,9 +155,11 @@ static void finish(double *restrict out, rw_update_step *info, const double *res
     info->volume_scaled = vsum(out, n) * ds;
 }
 
-int rw_update_prepare(double *restrict out, rw_update_step *info, double *restrict work,
+/* The step update of one profile: scaled so that its maximum is d_step when
+ * d_step > 0 (the scale found is returned in info), else with the given scale. */
+static int update_one(double *restrict out, rw_update_step *info, double *restrict work,
                       const double *restrict raw, size_t n, double ds, double represented_length,
-                      double d_step, const rw_update_options *opt)
+                      double d_step, double scale, const rw_update_options *opt)
 {
     rw_update_options def;
     if (!opt) {
@@ -166,30 +168,31 @@ int rw_update_prepare(double *restrict out, rw_update_step *info, double *restri
     }
     memset(info, 0, sizeof *info);
     RW_CHECK(check_raw(raw, n, ds, represented_length));
-    if (!(d_step > 0.0))
-        return RW_ERROR(RW_EINPUT, "step update: D_step = %g must be > 0", d_step);
-    double scale = 0.0;
     RW_CHECK(smooth_guarded(work, &scale, raw, n, ds, d_step, opt));
     finish(out, info, work, raw, n, ds, represented_length, scale);
     return 0;
+}
+
+int rw_update_prepare(double *restrict out, rw_update_step *info, double *restrict work,
+                      const double *restrict raw, size_t n, double ds, double represented_length,
+                      double d_step, const rw_update_options *opt)
+{
+    if (!(d_step > 0.0)) {
+        memset(info, 0, sizeof *info);
+        return RW_ERROR(RW_EINPUT, "step update: D_step = %g must be > 0", d_step);
+    }
+    return update_one(out, info, work, raw, n, ds, represented_length, d_step, 0.0, opt);
 }
 
 int rw_update_apply(double *restrict out, rw_update_step *info, double *restrict work,
                     const double *restrict raw, size_t n, double ds, double represented_length,
                     double scale, const rw_update_options *opt)
 {
-    rw_update_options def;
-    if (!opt) {
-        rw_update_options_default(&def);
-        opt = &def;
-    }
-    memset(info, 0, sizeof *info);
-    RW_CHECK(check_raw(raw, n, ds, represented_length));
-    if (!(scale >= 0.0) || !isfinite(scale))
+    if (!(scale >= 0.0) || !isfinite(scale)) {
+        memset(info, 0, sizeof *info);
         return RW_ERROR(RW_EINPUT, "step update: scale %g must be finite and >= 0", scale);
-    RW_CHECK(smooth_guarded(work, &scale, raw, n, ds, 0.0, opt));
-    finish(out, info, work, raw, n, ds, represented_length, scale);
-    return 0;
+    }
+    return update_one(out, info, work, raw, n, ds, represented_length, 0.0, scale, opt);
 }
 
 int rw_update_common_scale(double *out, const double *const *raw, size_t nd, size_t n, double ds,

@@ -119,18 +119,27 @@ struct rw_dynamics {
     {.name = nm, .type = RW_CFG_DOUBLE, .unit = u, .scale = sc, .min = lo, .max = hi, .def = df,    \
      .offset = offsetof(rw_dyn_options, field), .help = hlp}
 
+int rw_dyn_check_names(const char *stepper, const char *creep_law, const char *where)
+{
+    int known = 0;
+    for (const char *const *s = rw_dyn_stepper_names; *s; s++)
+        known |= stepper && strcmp(*s, stepper) == 0;
+    if (!known)
+        return RW_ERROR(RW_EINPUT, "%s: stepper '%s' unknown (msbdf, rk4imp, rk2imp, bsimp, rkf45, rkck, rk8pd, rk4)",
+                        where, stepper ? stepper : "");
+    if (!creep_law || !rw_creep_law_find(creep_law))
+        return RW_ERROR(RW_EINPUT, "%s: creep law '%s' unknown (linear, she, polach, fastsim)", where,
+                        creep_law ? creep_law : "");
+    return 0;
+}
+
 static int options_validate(void *obj, const char *where)
 {
     const rw_dyn_options *o = obj;
-    int known = 0;
-    for (const char *const *s = rw_dyn_stepper_names; *s; s++)
-        known |= o->stepper && strcmp(*s, o->stepper) == 0;
-    if (!known)
-        return RW_ERROR(RW_EINPUT, "%s: stepper '%s' unknown (msbdf, rk4imp, rk2imp, bsimp, rkf45, rkck, rk8pd, rk4)",
-                        where, o->stepper ? o->stepper : "");
-    if (!o->creep_law || !rw_creep_law_find(o->creep_law))
-        return RW_ERROR(RW_EINPUT, "%s: creep law '%s' unknown (linear, she, polach, fastsim)", where,
-                        o->creep_law ? o->creep_law : "");
+    RW_CHECK(rw_dyn_check_names(o->stepper, o->creep_law, where));
+    if (!(o->sub_sample_distance == 0 || o->sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN))
+        return RW_ERROR(RW_EINPUT, "%s: sub_sample_distance %g m must be 0 (off) or at least %g m", where,
+                        o->sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
     if (o->s_end > 0 && o->s_end <= o->s_start)
         return RW_ERROR(RW_EINPUT, "%s: s_end must be above s_start", where);
     return 0;
@@ -156,6 +165,9 @@ static const rw_cfg_key option_keys[] = {
     OK_("k_stop", k_stop, "MN/m", 1e6, 0.1, 1e4, "100", "stiffness of that stop"),
     OK_("k_rail", k_rail, "MN/m", 1e6, 0, 1e4, "40", "lateral rail-head compliance under a wheel (0: rigid)"),
     OK_("c_rail", c_rail, "kN s/m", 1e3, 0, 1e5, "100", "damping of the rail-head compliance"),
+    OK_("sub_sample_distance", sub_sample_distance, "m", 1, 0, 100, "0",
+        "0: the integrator lands on every sample; > 0: it takes its own steps, and sample intervals with "
+        "shorter steps are sampled at sub-intervals of this length"),
 };
 
 const rw_cfg_schema rw_dyn_options_schema = {
@@ -480,6 +492,11 @@ int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *lin
     d->opt.stepper = d->stepper_name;
     if (!(d->opt.sample_distance > 0) || !(d->opt.rtol > 0) || !(d->opt.h_max > 0) || !(d->opt.v_min > 0)) {
         rc = RW_ERROR(RW_EINPUT, "dynamics: sample_distance, rtol, h_max, v_min must be > 0");
+        goto cleanup;
+    }
+    if (!(d->opt.sub_sample_distance == 0 || d->opt.sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN)) {
+        rc = RW_ERROR(RW_EINPUT, "dynamics: sub_sample_distance %g m must be 0 (off) or at least %g m",
+                      d->opt.sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
         goto cleanup;
     }
     int known = 0;
@@ -1197,13 +1214,13 @@ static const gsl_odeiv2_step_type *stepper_type(const char *name)
 
 /* ---- sampling -------------------------------------------------------------------------- */
 
-static int emit_samples(rw_dynamics *d, double t, double ds, const rw_contact_sink *sink)
+static int emit_samples(rw_dynamics *d, double t, const double *y, double ds, const rw_contact_sink *sink)
 {
     track_ctx tc;
     track_at(d, t, &tc);
     for (size_t k = 0; k < d->np; k++) {
         pair_out po;
-        RW_CHECK(eval_pair(d, k, &tc, d->y, &po, NULL));
+        RW_CHECK(eval_pair(d, k, &tc, y, &po, NULL));
         for (int s = 0; s < 2; s++) {
             const wheel_eval *w = &po.w[s];
             for (int i = 0; i < w->n; i++) {
@@ -1307,28 +1324,87 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
     gsl_odeiv2_driver_set_hmax(drv, d->opt.h_max);
     double t = rw_line_time_at(d->line, s0), t_begin = t;
     d->last_t = t;
+    /* Sampling.  Classic (sub_sample_distance 0): the integrator lands on the middle of
+     * every sample interval [a, b] and that state stands for it (ds = b - a).
+     * Sub-sampled (sub_sample_distance > 0): the integrator takes its own steps and the
+     * sample states are interpolated linearly between the two steps around them, so the
+     * trajectory does not depend on the sampling; an interval is represented by the
+     * state at its middle or, when the integrator needed steps shorter than
+     * sub_sample_distance on average inside it (flange impacts, fast transients), by
+     * the states at the middles of its m sub-intervals (ds = (b - a) / m each), so that
+     * short events are integrated by the damage sinks instead of being hit or missed by
+     * one sample (docs/performance.md, sampling). */
+    const int landing = !(d->opt.sub_sample_distance > 0);
     double dsamp = d->opt.sample_distance;
+    int m = 1;
+    if (!landing && d->opt.sub_sample_distance < dsamp)
+        m = (int)ceil(dsamp / d->opt.sub_sample_distance - 1e-9);
+    const size_t ns = d->nstate;
+    double *yprev = malloc(ns * sizeof *yprev), *ysub = malloc((size_t)(m + 1) * ns * sizeof *ysub);
+    double *tsub = malloc((size_t)(m + 1) * sizeof *tsub);
+    int *order = malloc((size_t)(m + 1) * sizeof *order);
+    if (!yprev || !ysub || !tsub || !order) {
+        rc = RW_ERROR(RW_ENOMEM, "dynamics: sample buffers");
+        goto cleanup;
+    }
+    memcpy(yprev, d->y, ns * sizeof *yprev);
+    double tprev = t, t_end = rw_line_time_at(d->line, s1);
     size_t nsamp = (size_t)ceil((s1 - s0) / dsamp - 1e-9);
     for (size_t k = 0; k < nsamp; k++) {
         double a = s0 + (double)k * dsamp, b = a + dsamp;
         if (b > s1) b = s1;
-        double sm = 0.5 * (a + b);
-        double tk = rw_line_time_at(d->line, sm);
-        if (tk > t) {
+        /* sample times: tsub[0..m-1] the sub-interval middles, tsub[m] the middle */
+        for (int j = 0; j < m; j++)
+            tsub[j] = rw_line_time_at(d->line, a + (j + 0.5) * (b - a) / m);
+        tsub[m] = rw_line_time_at(d->line, 0.5 * (a + b));
+        /* fill order by time: the middle goes between the sub-interval middles around it */
+        int pos = 0;
+        while (pos < m && tsub[pos] <= tsub[m])
+            pos++;
+        for (int j = 0, q = 0; j <= m; j++)
+            order[j] = j == pos ? m : q++;
+        size_t steps0 = drv->e->count;
+        int next = 0;
+        for (;;) {
+            /* the samples inside the last step [tprev, t] */
+            while (next <= m && tsub[order[next]] <= t) {
+                int j = order[next++];
+                double *yj = ysub + (size_t)j * ns;
+                if (tsub[j] >= t || !(t > tprev)) {
+                    memcpy(yj, d->y, ns * sizeof *yj);
+                } else {
+                    double u = tsub[j] > tprev ? (tsub[j] - tprev) / (t - tprev) : 0.0;
+                    for (size_t q = 0; q < ns; q++)
+                        yj[q] = yprev[q] + u * (d->y[q] - yprev[q]);
+                }
+            }
+            if (next > m)
+                break;
+            if (t >= t_end) { /* rounding at the end of the run: the last state */
+                for (; next <= m; next++)
+                    memcpy(ysub + (size_t)order[next] * ns, d->y, ns * sizeof *d->y);
+                break;
+            }
+            memcpy(yprev, d->y, ns * sizeof *yprev);
+            tprev = t;
             int st = GSL_SUCCESS;
-            if (fixed) {
-                unsigned long nst = (unsigned long)ceil((tk - t) / d->opt.h_max - 1e-9);
+            const double t1 = landing ? tsub[m] : t_end;
+            if (fixed && landing) {
+                unsigned long nst = (unsigned long)ceil((t1 - t) / d->opt.h_max - 1e-9);
                 if (nst < 1) nst = 1;
-                st = gsl_odeiv2_driver_apply_fixed_step(drv, &t, (tk - t) / (double)nst, nst, d->y);
+                st = gsl_odeiv2_driver_apply_fixed_step(drv, &t, (t1 - t) / (double)nst, nst, d->y);
+            } else if (fixed) {
+                double h = fmin(d->opt.h_max, t_end - t);
+                st = gsl_odeiv2_evolve_apply_fixed_step(drv->e, NULL, drv->s, &sys, &t, h, d->y);
             } else {
                 int retries = 0;
-                while (t < tk) {
+                for (;;) {
                     if (drv->h > d->opt.h_max)
                         drv->h = d->opt.h_max;
-                    st = gsl_odeiv2_evolve_apply(drv->e, drv->c, drv->s, &sys, &t, tk, &drv->h, d->y);
+                    st = gsl_odeiv2_evolve_apply(drv->e, drv->c, drv->s, &sys, &t, t1, &drv->h, d->y);
                     if (st == GSL_SUCCESS) {
                         d->err = 0;
-                        continue;
+                        break;
                     }
                     if (++retries > 30 || drv->h < 1e-10)
                         break;
@@ -1340,13 +1416,20 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
             if (st != GSL_SUCCESS) {
                 rc = d->err ? d->err
                             : RW_ERROR(RW_ENUMERIC, "dynamics: integrator failed (%s) at s = %.1f m, t = %.3f s",
-                                       gsl_strerror(st), sm, t);
+                                       gsl_strerror(st), 0.5 * (a + b), t);
                 goto cleanup;
             }
         }
         d->last_t = t;
-        RW_TRY(emit_samples(d, t, b - a, sink));
+        if (m > 1 && drv->e->count - steps0 >= (size_t)m) {
+            for (int j = 0; j < m; j++)
+                RW_TRY(emit_samples(d, tsub[j], ysub + (size_t)j * ns, (b - a) / m, sink));
+            d->stats.sub_sampled++;
+        } else {
+            RW_TRY(emit_samples(d, tsub[m], ysub + (size_t)m * ns, b - a, sink));
+        }
         if (progress) {
+            double sm = 0.5 * (a + b);
             rw_dyn_progress pg = {t, sm, rw_line_speed(d->line, sm), (b - s0) / (s1 - s0), d->stats.samples};
             RW_TRY(progress(pctx, &pg));
         }
@@ -1358,6 +1441,10 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
 cleanup:
     d->stats.wall_time = wall_seconds() - w0;
     d->stats.cpu_time = (double)(clock() - c0) / CLOCKS_PER_SEC;
+    free(yprev);
+    free(ysub);
+    free(tsub);
+    free(order);
     gsl_odeiv2_driver_free(drv);
     return rc;
 }

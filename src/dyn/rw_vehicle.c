@@ -115,17 +115,6 @@ const rw_cfg_schema rw_vehicle_schema = {
     .name = "vehicle", .size = sizeof(rw_vehicle_params), .keys = vehicle_keys,
     .nkeys = RW_CFG_NKEYS(vehicle_keys)};
 
-static char *dupstr(const char *s)
-{
-    if (!s)
-        return NULL;
-    size_t n = strlen(s) + 1;
-    char *d = malloc(n);
-    if (d)
-        memcpy(d, s, n);
-    return d;
-}
-
 void rw_vehicle_free(rw_vehicle *v)
 {
     if (!v)
@@ -172,8 +161,8 @@ int rw_vehicle_new(rw_vehicle **out, const rw_vehicle_params *par)
     if (!v)
         return RW_ERROR(RW_ENOMEM, "vehicle");
     v->p = *par;
-    v->p.name = dupstr(par->name ? par->name : "vehicle");
-    v->p.description = dupstr(par->description ? par->description : "");
+    v->p.name = strdup(par->name ? par->name : "vehicle");
+    v->p.description = strdup(par->description ? par->description : "");
     v->p.bodies = calloc(par->nbodies, sizeof *v->p.bodies);
     v->p.elements = par->nelements ? calloc(par->nelements, sizeof *v->p.elements) : NULL;
     v->elem_body = par->nelements ? calloc(par->nelements, sizeof *v->elem_body) : NULL;
@@ -185,13 +174,13 @@ int rw_vehicle_new(rw_vehicle **out, const rw_vehicle_params *par)
     }
     for (size_t i = 0; i < par->nbodies; i++) {
         v->p.bodies[i] = par->bodies[i];
-        v->p.bodies[i].name = dupstr(par->bodies[i].name ? par->bodies[i].name : "");
+        v->p.bodies[i].name = strdup(par->bodies[i].name ? par->bodies[i].name : "");
     }
     for (size_t i = 0; i < par->nelements; i++) {
         v->p.elements[i] = par->elements[i];
-        v->p.elements[i].name = dupstr(par->elements[i].name ? par->elements[i].name : "");
-        v->p.elements[i].body1 = dupstr(par->elements[i].body1);
-        v->p.elements[i].body2 = dupstr(par->elements[i].body2);
+        v->p.elements[i].name = strdup(par->elements[i].name ? par->elements[i].name : "");
+        v->p.elements[i].body1 = par->elements[i].body1 ? strdup(par->elements[i].body1) : NULL;
+        v->p.elements[i].body2 = par->elements[i].body2 ? strdup(par->elements[i].body2) : NULL;
     }
     if (v->p.rotating_mass < 1)
         v->p.rotating_mass = 1;

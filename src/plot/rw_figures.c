@@ -72,6 +72,25 @@ static void mileage_label(char *buf, size_t n, double km, mscale ms)
     snprintf(buf, n, "%s %.*f %s", km > 0 ? "after" : "at", dec, v, ms.f == 1.0 ? "km" : "10\xc2\xb3 km");
 }
 
+/* The key of curves coloured by mileage: a legend when they are few, else a colour bar. */
+static int mileage_key(rw_chart_axes *ax, int legend, double mlo, double mhi, mscale ms)
+{
+    if (legend) {
+        rw_chart_legend(ax, RW_LEGEND_AUTO);
+        return 0;
+    }
+    return rw_chart_colorbar(ax, RW_CMAP_VIRIDIS_LINES, mlo * ms.f, mhi * ms.f, ms.label);
+}
+
+/* Free the chart of a figure; on failure prefix the error with the figure and file. */
+static int close_chart(rw_chart *ch, int rc, const char *what, const char *png_path)
+{
+    rw_chart_free(ch);
+    if (rc < 0)
+        rw_error_prefix("%s figure %s: ", what, png_path ? png_path : "(null)");
+    return rc;
+}
+
 /* Curves coloured by mileage (scaled) into ax. */
 static int curves_by_mileage(rw_chart_axes *ax, const rw_fig_curve_set *c, double yscale, double width,
                              double mlo, double mhi, int legend, mscale ms)
@@ -252,18 +271,12 @@ static int profiles_figure(const char *png_path, const rw_fig_profiles_data *d, 
     RW_TRY(curves_by_mileage(zoom, c, 1.0, 2.5, mlo, mhi, legend, ms));
     rw_chart_axes_xlim(zoom, y0, y1);
     rw_chart_axes_ylim(zoom, zlo, zhi);
-    if (legend)
-        rw_chart_legend(zoom, RW_LEGEND_AUTO);
-    else
-        RW_TRY(rw_chart_colorbar(zoom, RW_CMAP_VIRIDIS_LINES, mlo * ms.f, mhi * ms.f, ms.label));
+    RW_TRY(mileage_key(zoom, legend, mlo, mhi, ms));
     if (stacked)
         RW_TRY(rw_chart_axes_align_x(top, zoom));
     RW_TRY(rw_chart_save(ch, png_path));
 cleanup:
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("%s figure %s: ", what, png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, what, png_path);
 }
 
 int rw_figure_wheel_profiles(const char *png_path, const rw_fig_wheel_profiles_data *data)
@@ -322,16 +335,10 @@ static int depth_figure(const char *png_path, const rw_fig_depth_data *d, const 
         RW_TRY(rw_chart_refline(ax, 0, d->critical_mm * f, &st));
         rw_chart_legend(ax, RW_LEGEND_AUTO);
     }
-    if (legend)
-        rw_chart_legend(ax, RW_LEGEND_AUTO);
-    else
-        RW_TRY(rw_chart_colorbar(ax, RW_CMAP_VIRIDIS_LINES, mlo * ms.f, mhi * ms.f, ms.label));
+    RW_TRY(mileage_key(ax, legend, mlo, mhi, ms));
     RW_TRY(rw_chart_save(ch, png_path));
 cleanup:
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("%s figure %s: ", what, png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, what, png_path);
 }
 
 int rw_figure_wear_depth(const char *png_path, const rw_fig_wear_depth_data *data)

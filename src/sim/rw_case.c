@@ -5,6 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "railwear/dynamics.h"
 #include "railwear/error.h"
 
 static const rw_cfg_key body_keys[] = {
@@ -57,14 +58,28 @@ static const rw_cfg_key campaign_keys[] = {
     {.name = "sample_distance", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0.01, .max = 100, .def = "0.5",
      .offset = offsetof(rw_case_campaign, sample_distance),
      .help = "travelled distance between two contact states streamed to the wear model"},
+    {.name = "sub_sample_distance", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 100, .def = "0",
+     .offset = offsetof(rw_case_campaign, sub_sample_distance),
+     .help = "0: the dynamics lands on every sample; > 0: it takes its own steps, and a sample interval in "
+             "which they are shorter than this on average (flange impacts) is streamed as sub-intervals of "
+             "this length (Florence: 0.01, docs/performance.md)"},
     {.name = "report_wheel", .type = RW_CFG_STRING, .def = "leading_left",
      .offset = offsetof(rw_case_campaign, report_wheel),
      .help = "wheel compared with measurements: leading_left, leading_right, or pairN_left/right (N from 1)"},
 };
 
+static int campaign_validate(void *obj, const char *where)
+{
+    const rw_case_campaign *c = obj;
+    if (!(c->sub_sample_distance == 0 || c->sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN))
+        return RW_ERROR(RW_EINPUT, "%s.sub_sample_distance: %g m must be 0 (off) or at least %g m", where,
+                        c->sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
+    return 0;
+}
+
 static const rw_cfg_schema campaign_schema = {
     .name = "campaign", .size = sizeof(rw_case_campaign), .keys = campaign_keys,
-    .nkeys = RW_CFG_NKEYS(campaign_keys),
+    .nkeys = RW_CFG_NKEYS(campaign_keys), .validate = campaign_validate,
 };
 
 static const rw_cfg_key dynamics_keys[] = {
@@ -89,9 +104,17 @@ static const rw_cfg_key dynamics_keys[] = {
              "(results depend on this number, not on the thread count)"},
 };
 
+/* The names are strings handed to the dynamics; check them at load time so that
+ * --check reports them with the other errors. */
+static int dynamics_validate(void *obj, const char *where)
+{
+    const rw_case_dynamics *d = obj;
+    return rw_dyn_check_names(d->stepper, d->creep_law, where);
+}
+
 static const rw_cfg_schema dynamics_schema = {
     .name = "dynamics", .size = sizeof(rw_case_dynamics), .keys = dynamics_keys,
-    .nkeys = RW_CFG_NKEYS(dynamics_keys),
+    .nkeys = RW_CFG_NKEYS(dynamics_keys), .validate = dynamics_validate,
 };
 
 static const rw_cfg_key output_keys[] = {
@@ -146,8 +169,10 @@ static const rw_cfg_key case_keys[] = {
     {.name = "irregularity", .type = RW_CFG_SECTION, .flags = RW_CFG_OPTIONAL, .offset = offsetof(rw_case, irregularity),
      .sub = &rw_irregularity_schema,
      .help = "vertical rail irregularities (sine, PSD, measured file) exciting the dynamic wheel loads; absent: smooth rails"},
-    {.name = "safety", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, safety), .sub = &rw_safety_schema,
-     .help = "running-safety checks: Y/Q vs Nadal, loss of contact, lateral excursion, NaN (docs/reliability.md)"},
+    {.name = "safety", .type = RW_CFG_SECTION, .flags = RW_CFG_NOHASH, .offset = offsetof(rw_case, safety),
+     .sub = &rw_safety_schema,
+     .help = "running-safety checks: Y/Q vs Nadal, loss of contact, lateral excursion, NaN (docs/reliability.md); "
+             "they only watch the run, so --resume accepts a change of them"},
 };
 
 const rw_cfg_schema rw_case_schema = {

@@ -144,6 +144,7 @@ struct rw_safety {
     int open;            /* a sample is being received */
     double t, dist, ds;  /* of the current sample */
     double last_ds, last_sref;
+    double lat_ds;       /* m since the previous sample interval (lateral checks; 0: first) */
     int have_sref;
     int faulted;         /* a check raised the current error */
 };
@@ -456,6 +457,8 @@ int rw_safety_end_sample(rw_safety *s, double s_ref)
         for (int w = 0; w < s->nw; w++)
             s->w[w].loaded = 0;
     }
+    /* the lateral checks run once per sample interval, whose states may be sub-samples */
+    s->lat_ds = s->have_sref && s_ref > s->last_sref ? s_ref - s->last_sref : 0.0;
     s->last_sref = s_ref;
     s->have_sref = 1;
     return rate_sample(s);
@@ -472,7 +475,7 @@ int rw_safety_lateral(rw_safety *s, int pair, double s_ref, double y)
     stretch *st = &left->lateral;
     double pos = s_ref + left->x;
     double lim = ep->margin * s->info.y_range;
-    double ds = s->last_ds > 0 ? s->last_ds : s->info.sample_distance;
+    double ds = s->lat_ds > 0 ? s->lat_ds : s->last_ds > 0 ? s->last_ds : s->info.sample_distance;
     if (!isfinite(y) || fabs(y) > lim) {
         int wheel = y > 0 ? 2 * pair : 2 * pair + 1; /* y + left: the left wheel leads into its flange */
         double a = isfinite(y) ? fabs(y) : INFINITY;

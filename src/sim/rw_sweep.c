@@ -72,15 +72,6 @@ static void sb_putn(sbuf *b, const char *s, size_t n)
 
 static void sb_puts(sbuf *b, const char *s) { sb_putn(b, s, strlen(s)); }
 
-static char *dup_s(const char *s)
-{
-    size_t n = strlen(s);
-    char *d = malloc(n + 1);
-    if (d)
-        memcpy(d, s, n + 1);
-    return d;
-}
-
 /* ---------------------------------------------------------------- YAML helpers */
 
 typedef struct sw_ctx {
@@ -218,7 +209,7 @@ static int add_key(rw_sweep *s, const char *key)
     if (!nk)
         return RW_ERROR(RW_ENOMEM, "out of memory");
     s->keys = nk;
-    if (!(s->keys[s->nkeys] = dup_s(key)))
+    if (!(s->keys[s->nkeys] = strdup(key)))
         return RW_ERROR(RW_ENOMEM, "out of memory");
     s->nkeys++;
     return 0;
@@ -235,7 +226,7 @@ static int task_add(rw_sweep *s, sw_task *t, const char *key, const char *value,
     if (!vw)
         return RW_ERROR(RW_ENOMEM, "out of memory");
     t->vwhere = vw;
-    char *k = dup_s(key), *v = dup_s(value), *w = dup_s(vloc);
+    char *k = strdup(key), *v = strdup(value), *w = strdup(vloc);
     if (!k || !v || !w) {
         free(k);
         free(v);
@@ -296,7 +287,7 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
     RW_CHECK(alloc_tasks(s, total));
     where(c, g, loc, sizeof loc);
     for (size_t t = 0; t < total; t++)
-        if (!(s->tasks[t].where = dup_s(loc)))
+        if (!(s->tasks[t].where = strdup(loc)))
             return RW_ERROR(RW_ENOMEM, "out of memory");
     /* stride of key i: product of the sizes of the keys after it */
     size_t stride = total;
@@ -341,7 +332,7 @@ static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
     for (size_t t = 0; t < n; t++) {
         const yaml_node_t *m = yaml_document_get_node(c->doc, l->data.sequence.items.start[t]);
         where(c, m, loc, sizeof loc);
-        if (!(s->tasks[t].where = dup_s(loc)))
+        if (!(s->tasks[t].where = strdup(loc)))
             return RW_ERROR(RW_ENOMEM, "out of memory");
         if (m->type != YAML_MAPPING_NODE)
             return RW_ERROR(RW_EINPUT, "%s: tasks[%zu]: expected a mapping {key.path: value, ...}, got %s", loc, t,
@@ -462,7 +453,7 @@ static int name_tasks(rw_sweep *s)
     char buf[SW_NAME_MAX + 8];
     for (size_t t = 0; t < s->ntasks; t++) {
         RW_CHECK(expand_name(s, t, buf, sizeof buf));
-        if (!(s->tasks[t].name = dup_s(buf)))
+        if (!(s->tasks[t].name = strdup(buf)))
             return RW_ERROR(RW_ENOMEM, "out of memory");
     }
     /* names must differ: sort them and compare neighbours */
@@ -510,7 +501,7 @@ static int load_root(rw_sweep *s, const sw_ctx *c, const yaml_node_t *root)
                 return RW_ERROR(RW_EINPUT, "%s: name: expected a pattern like \"task_{index}\"", vloc);
             if (s->pattern)
                 return RW_ERROR(RW_EINPUT, "%s: 'name' is given twice", loc);
-            if (!(s->pattern = dup_s(scalar(v))) || !(s->pattern_where = dup_s(vloc)))
+            if (!(s->pattern = strdup(scalar(v))) || !(s->pattern_where = strdup(vloc)))
                 return RW_ERROR(RW_ENOMEM, "out of memory");
         } else if (strcmp(name, "description") == 0) {
             continue;
@@ -540,7 +531,7 @@ int rw_sweep_load_string(rw_sweep **out, const char *text, const char *name)
     yaml_parser_t parser;
     yaml_document_t doc;
     int have_parser = 0, have_doc = 0, rc = 0;
-    if (!(s->path = dup_s(name))) {
+    if (!(s->path = strdup(name))) {
         rc = RW_ERROR(RW_ENOMEM, "out of memory");
         goto cleanup;
     }

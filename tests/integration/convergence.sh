@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
-# Discretisation of the campaign.  Asserted: the wear VOLUME rate of the vehicle (the
-# area removed from all wheel profiles per 1000 km, integrated from wear.csv) changes
-# by less than 3 % when the contact-state sampling distance halves, on the whole
-# Florence line (one wheel step).  Measured and printed, not asserted (issue: not yet
-# converged): the mileage at which the DEEPEST point reaches D_step under the same
-# halving, and the sensitivity to D_step (two steps of 0.2 mm instead of one of
-# 0.4 mm, on the first 600 m).  The deepest point sits on a narrow band of the flange
-# where the contact point rests on a profile vertex, so its height moves with the
-# sampled dynamics while the removed volume does not (docs/validation.md).
+# Discretisation of the campaign, on the whole Florence line (one wheel step).
+# Asserted: halving the contact-state sampling distance (0.5 -> 0.25 m) changes
+#  - the wear VOLUME rate of the vehicle (the area removed from all wheel profiles per
+#    1000 km, integrated from wear.csv) by less than 3 %, and
+#  - the mileage at which the DEEPEST point reaches D_step by less than 3 % (the case
+#    streams flange impacts at 1 cm, campaign.sub_sample_distance; with one state per
+#    0.5 m this mileage moved by 15 %, docs/performance.md).
+# Measured and printed, not asserted (issue 7: not converged): the sensitivity to
+# D_step (two steps of 0.2 mm instead of one of 0.4 mm, on the first 600 m): the
+# first 0.4 mm notch at the flange moves the contact, so smaller steps spread the wear.
 set -u
 rw=${RW_RAILWEAR:-./railwear}
 tmp=$(mktemp -d)
@@ -41,9 +42,11 @@ vr, vh = volume_rate("ref"), volume_rate("half_ds")
 ev = abs(vh - vr) / vr
 kr, kh = summary("ref")[-1]["mileage_km"], summary("half_ds")[-1]["mileage_km"]
 print(f"whole line, sampling 0.5 -> 0.25 m: wear volume rate {vr:.2f} -> {vh:.2f} mm2/1000 km ({100*ev:.2f} %)")
-print(f"  mileage to D_step at the deepest point {kr:.1f} -> {kh:.1f} km ({100*(kh/kr-1):+.1f} %, information)")
+print(f"  mileage to D_step at the deepest point {kr:.1f} -> {kh:.1f} km ({100*(kh/kr-1):+.2f} %)")
 a, b = summary("d04")[-1], summary("d02")[-1]
 print(f"600 m, D_step 0.4 mm x 1: {a['mileage_km']:.1f} km; 0.2 mm x 2: {b['mileage_km']:.1f} km, "
       f"deepest cumulative wear then {b['max_wear_mm']:.3f} mm (information)")
 assert ev < 0.03, ev
+ek = abs(kh / kr - 1)
+assert ek < 0.03, ek
 PY

@@ -91,10 +91,15 @@ check "checks off (safety.enabled=false)" 0 "$rw" "${short[@]}" --set dynamics.y
 # ---------------------------------------------------------------- integrator
 # the dynamics' own failures get the position of the last finished sample
 check "integrator failure" 3 "$rw" "${short[@]}" --set dynamics.stepper=rk4 --set dynamics.max_step=100 \
-    --out "$tmp/rk4" "$case"
+    --set campaign.sub_sample_distance=0 --out "$tmp/rk4" "$case"
 has "integrator failure" "wheel step 1, rail step 1: "
 has "integrator failure" "in the first sample of the run: dynamics: integrator failed"
 no_tmp "integrator failure" "$tmp/rk4"
+# free steps (sub-sampled streaming): the fixed steps diverge a little later
+check "integrator failure, free steps" 3 "$rw" "${short[@]}" --set dynamics.stepper=rk4 \
+    --set dynamics.max_step=100 --set campaign.sub_sample_distance=0.01 --out "$tmp/rk4f" "$case"
+has "integrator failure, free steps" "(section 1, straight): dynamics: non-finite state derivative"
+no_tmp "integrator failure, free steps" "$tmp/rk4f"
 
 # ---------------------------------------------------------------- configuration
 check "bad safety action" 2 "$rw" --check "$case" --set safety.derailment.action=maybe
@@ -117,6 +122,12 @@ if cmp -s "$tmp/before.md5" "$tmp/after.md5"; then echo "ok   finished outputs a
     fails=$((fails + 1)); fi
 no_tmp "fault over a finished run" "$tmp/keep"
 check "resume after the fault" 0 "$rw" "${short[@]}" --resume --out "$tmp/keep" "$case"
+# the safety checks only watch the run: a change of them does not void the checkpoint,
+# a change of the physics does
+check "resume with other safety actions" 0 "$rw" "${short[@]}" --resume --set safety.derailment.action=off \
+    --set safety.excursion.action=warn --out "$tmp/keep" "$case"
+check "resume with other physics refused" 2 "$rw" "${short[@]}" --resume --set update.sigma=2 --out "$tmp/keep" "$case"
+has "resume with other physics refused" "configuration"
 
 echo
 [ $fails -eq 0 ] && echo "faults: all cases passed" || echo "faults: $fails failure(s)"
