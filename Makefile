@@ -78,8 +78,9 @@ data: railwear
 run: railwear
 	./railwear config/florence_tram.yaml
 
+# every case of docs/validation.md, or only some: make validate CASES="vietnam_hsr crh2_wuhan_guangzhou"
 validate: railwear
-	tools/validate.sh
+	tools/validate.sh $(CASES)
 
 clean:
 	rm -rf build build-asan build-debug build-fuzz railwear
