@@ -60,6 +60,19 @@ static void test_parse_errors(void **state)
     expect_error("mileage_km,Hb_mm,Qr_mm\n0,18.8,1.7\n10,,1.7\n", "bad.csv:3");
 }
 
+/* A profile list file with `text` must fail to load with `part` in the message. */
+static void expect_list_error(const char *path, const char *text, const char *part)
+{
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+    rw_measured m;
+    assert_true(rw_measured_load(&m, path) < 0);
+    if (!strstr(rw_error_message(), part))
+        fail_msg("message lacks '%s': %s", part, rw_error_message());
+}
+
 /* Whole measured profiles: a list of profile files reduced to reference dimensions.
  * The Sirio wheel profile of the repository is built to 004 Table 5 at 0 km (Hb 18.83,
  * Lbe 20.43, Qr 1.76 mm). */
@@ -88,24 +101,12 @@ static void test_profile_list(void **state)
     rw_measured_free(&m);
 
     /* errors name the file and line */
-    fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp, "# railwear-measured-profiles\n100 %s/data/profiles/sirio_tram_wheel.txt\n50 x.txt\n", cwd);
-    fclose(fp);
-    assert_true(rw_measured_load(&m, path) < 0);
-    assert_non_null(strstr(rw_error_message(), "profiles.txt:3: mileage 50 is below"));
-    fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp, "# railwear-measured-profiles\n0 missing_profile.txt\n");
-    fclose(fp);
-    assert_true(rw_measured_load(&m, path) < 0);
-    assert_non_null(strstr(rw_error_message(), "profiles.txt:2: "));
-    fp = fopen(path, "w");
-    assert_non_null(fp);
-    fprintf(fp, "# railwear-measured-profiles\nzero sirio.txt\n");
-    fclose(fp);
-    assert_true(rw_measured_load(&m, path) < 0);
-    assert_non_null(strstr(rw_error_message(), "expected 'MILEAGE_KM PROFILE_FILE'"));
+    char bad[1024];
+    snprintf(bad, sizeof bad, "# railwear-measured-profiles\n100 %s/data/profiles/sirio_tram_wheel.txt\n50 x.txt\n",
+             cwd);
+    expect_list_error(path, bad, "profiles.txt:3: mileage 50 is below");
+    expect_list_error(path, "# railwear-measured-profiles\n0 missing_profile.txt\n", "profiles.txt:2: ");
+    expect_list_error(path, "# railwear-measured-profiles\nzero sirio.txt\n", "expected 'MILEAGE_KM PROFILE_FILE'");
     remove(path);
     rmdir(dir);
 }

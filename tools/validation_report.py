@@ -31,8 +31,8 @@ def fmt(v, nd=2):
 
 def tail_slope(xs, ys):
     """Slope of the second half of a series (from its middle point to its last), the
-    rate used to extrapolate beyond a run: the last two points alone swing with the
-    step-to-step scatter of the deepest point (a step that wears elsewhere adds ~0)."""
+    rate first_reach extrapolates with beyond a run: the last two points alone swing
+    with the step-to-step scatter of the deepest point (a step that wears elsewhere adds ~0)."""
     if len(xs) < 2:
         return None
     k = (len(xs) - 1) // 2
@@ -41,16 +41,12 @@ def tail_slope(xs, ys):
     return (ys[-1] - ys[k]) / (xs[-1] - xs[k])
 
 
-def interp(xs, ys, x, extrapolate=False):
-    """Linear interpolation; beyond the last point None, or with extrapolate the line
-    from the last point with the tail_slope of the series (the caller flags such values)."""
+def interp(xs, ys, x):
+    """Linear interpolation in a series sorted by x; None beyond its last point."""
     for i in range(1, len(xs)):
         if x <= xs[i]:
             t = (x - xs[i - 1]) / (xs[i] - xs[i - 1]) if xs[i] > xs[i - 1] else 1.0
             return ys[i - 1] + t * (ys[i] - ys[i - 1])
-    m = tail_slope(xs, ys) if extrapolate else None
-    if m is not None:
-        return ys[-1] + (x - xs[-1]) * m
     return None
 
 
@@ -166,14 +162,6 @@ def less(a, b):
     if not (num(a) and num(b)) or b == 0:
         return "–"
     return f"{100.0 * (1.0 - a / b):.0f} % less"
-
-
-def sim_at(km, depth, at):
-    """Simulated depth at mileage `at` and a flag: '' inside the run, '*' extrapolated."""
-    v = interp(km, depth, at)
-    if v is not None:
-        return v, ""
-    return interp(km, depth, at, extrapolate=True), "*"
 
 
 def first_reach(km, depth, target):
@@ -590,18 +578,17 @@ def crh2(out_root, case):
                f"LMA / CN60 1:40, USFD, {len(st1)} steps of D_step = 0.1 mm (002 §3.1), rigid track.  "
                f"Run time {s['wall_s']:.0f} s.\n")
     out.append("### Maximum wheel wear depth vs mileage (most worn wheel; 002 §3.1, data/measured/crh2_wear_depth.csv)\n")
-    out.append("| mileage km | measured mm | simulated mm | error mm | simulated km to the measured depth | "
-               "measured / simulated mileage |")
-    out.append("|---|---|---|---|---|---|")
+    out.append("Compared by the mileage at which the simulated deepest wear reaches each measured depth (the run "
+               "is too short to compare depths at the field mileages):\n")
+    out.append("| field mileage km | measured mm | simulated km to that depth | field / simulated mileage |")
+    out.append("|---|---|---|---|")
     summary = []
     flagged = False
     for m in meas:
-        sim, flag = sim_at(km, dep, m["mileage_km"])
-        flagged = flagged or bool(flag)
         reach, ex = first_reach(km, dep, m["max_wear_mm"])
-        out.append(f"| {m['mileage_km']:.0f} | {m['max_wear_mm']:.2f} | {fmt(sim, 3)}{flag} | "
-                   f"{fmt(None if sim is None else sim - m['max_wear_mm'], 3)}{flag} | "
-                   f"{kmh(reach)}{'*' if ex else ''} | {ratio(m['mileage_km'], reach)} |")
+        flagged = flagged or ex
+        out.append(f"| {m['mileage_km']:.0f} | {m['max_wear_mm']:.2f} | {kmh(reach)}{'*' if ex else ''} | "
+                   f"{ratio(m['mileage_km'], reach)} |")
         summary.append(("CRH2 (002)", f"mileage to {m['max_wear_mm']:.2f} mm", f"{m['mileage_km']:.0f} km",
                         f"{kmh(reach)} km{' (extrap.)' if ex else ''}", f"field / model {ratio(m['mileage_km'], reach)}",
                         s["wall_s"] if not summary else None))
@@ -673,21 +660,9 @@ def metro(out_root, case):
                "ratio (20 °C).\n")
     out.append(f"### Wheel wear depth of the {wheel.replace('_', ' ')} wheel vs mileage (first rail step; "
                "000 Table 5 mileages, data/measured/metro_wear.csv)\n")
-    out.append("| mileage km | measured mm | simulated mm | error mm |")
-    out.append("|---|---|---|---|")
-    flagged = False
-    for m in meas:
-        sim, flag = sim_at(km, dep, m["mileage_km"])
-        flagged = flagged or bool(flag)
-        me = m["max_wear_mm"]
-        out.append(f"| {m['mileage_km']:.0f} | "
-                   f"{fmt(me) if me is not None else 'not stated'} | {fmt(sim, 2)}{flag} | "
-                   f"{fmt(None if me is None or sim is None else sim - me, 2)}{flag if me is not None else ''} |")
-    out.append("")
-    if flagged:
-        out.append(f"\\* the simulation ends at {km[-1]:.0f} km: extrapolated with the mean rate of the second "
-                   "half of the run; these "
-                   "values only restate the over-predicted wear rate.\n")
+    out.append("000 measured at " + ", ".join(f"{m['mileage_km']:.0f}" for m in meas) + " km; its text states "
+               "the depth only for the last point (≈ 3 mm by ≈ 75 000 km), the others are in its figures.  The run "
+               f"ends at {km[-1]:.0f} km, so the comparison is the mileage to that depth:\n")
     r3, ex3 = first_reach(km, dep, 3.0)
     out.append(f"Mileage to 3.0 mm: simulated {kmh(r3)} km{' (extrapolated)' if ex3 else ''}, measured ≈ 75 000 km "
                f"(factor {ratio(75000, r3)}).\n")

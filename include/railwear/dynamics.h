@@ -206,4 +206,7 @@ extern const char *const rw_dyn_stepper_names[];
  * `creep_law` one of rw_creep_laws. */
 int rw_dyn_check_names(const char *stepper, const char *creep_law, const char *where);
 
+/* RW_EINPUT naming `where` unless sub_sample_distance is 0 or >= RW_DYN_SUB_SAMPLE_MIN. */
+int rw_dyn_check_sub_sample(double sub_sample_distance, const char *where);
+
 #endif

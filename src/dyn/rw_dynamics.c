@@ -133,13 +133,19 @@ int rw_dyn_check_names(const char *stepper, const char *creep_law, const char *w
     return 0;
 }
 
+int rw_dyn_check_sub_sample(double sub_sample_distance, const char *where)
+{
+    if (!(sub_sample_distance == 0 || sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN))
+        return RW_ERROR(RW_EINPUT, "%s: sub_sample_distance %g m must be 0 (off) or at least %g m", where,
+                        sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
+    return 0;
+}
+
 static int options_validate(void *obj, const char *where)
 {
     const rw_dyn_options *o = obj;
     RW_CHECK(rw_dyn_check_names(o->stepper, o->creep_law, where));
-    if (!(o->sub_sample_distance == 0 || o->sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN))
-        return RW_ERROR(RW_EINPUT, "%s: sub_sample_distance %g m must be 0 (off) or at least %g m", where,
-                        o->sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
+    RW_CHECK(rw_dyn_check_sub_sample(o->sub_sample_distance, where));
     if (o->s_end > 0 && o->s_end <= o->s_start)
         return RW_ERROR(RW_EINPUT, "%s: s_end must be above s_start", where);
     return 0;
@@ -494,19 +500,8 @@ int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *lin
         rc = RW_ERROR(RW_EINPUT, "dynamics: sample_distance, rtol, h_max, v_min must be > 0");
         goto cleanup;
     }
-    if (!(d->opt.sub_sample_distance == 0 || d->opt.sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN)) {
-        rc = RW_ERROR(RW_EINPUT, "dynamics: sub_sample_distance %g m must be 0 (off) or at least %g m",
-                      d->opt.sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
-        goto cleanup;
-    }
-    int known = 0;
-    for (const char *const *s = rw_dyn_stepper_names; *s; s++)
-        known |= strcmp(*s, d->opt.stepper) == 0;
-    if (!known) {
-        rc = RW_ERROR(RW_EINPUT, "dynamics: unknown stepper '%s' (msbdf, rk4imp, rk2imp, bsimp, rkf45, rkck, "
-                      "rk8pd, rk4)", d->opt.stepper);
-        goto cleanup;
-    }
+    RW_TRY(rw_dyn_check_sub_sample(d->opt.sub_sample_distance, "dynamics"));
+    RW_TRY(rw_dyn_check_names(d->opt.stepper, d->opt.creep_law, "dynamics"));
     rw_creep_params cp = RW_CREEP_PARAMS_INIT;
     d->cpar = d->opt.creep_params ? *d->opt.creep_params : cp;
     if (strcmp(d->opt.creep_law, "linear") == 0) {
@@ -1288,6 +1283,20 @@ int rw_dynamics_pair_forces(rw_dynamics *d, size_t pair, rw_dyn_pair_forces *out
     return 0;
 }
 
+/* The state at time tq in [t0, t1] by linear interpolation between y0 (t0) and
+ * y1 (t1); y1 itself at or after t1. */
+static void interpolate_state(double *out, const double *y0, const double *y1, size_t n, double t0, double t1,
+                              double tq)
+{
+    if (tq >= t1 || !(t1 > t0)) {
+        memcpy(out, y1, n * sizeof *out);
+        return;
+    }
+    double u = tq > t0 ? (tq - t0) / (t1 - t0) : 0.0;
+    for (size_t q = 0; q < n; q++)
+        out[q] = y0[q] + u * (y1[q] - y0[q]);
+}
+
 static double wall_seconds(void)
 {
     struct timespec ts;
@@ -1342,8 +1351,7 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
     const size_t ns = d->nstate;
     double *yprev = malloc(ns * sizeof *yprev), *ysub = malloc((size_t)(m + 1) * ns * sizeof *ysub);
     double *tsub = malloc((size_t)(m + 1) * sizeof *tsub);
-    int *order = malloc((size_t)(m + 1) * sizeof *order);
-    if (!yprev || !ysub || !tsub || !order) {
+    if (!yprev || !ysub || !tsub) {
         rc = RW_ERROR(RW_ENOMEM, "dynamics: sample buffers");
         goto cleanup;
     }
@@ -1357,32 +1365,25 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
         for (int j = 0; j < m; j++)
             tsub[j] = rw_line_time_at(d->line, a + (j + 0.5) * (b - a) / m);
         tsub[m] = rw_line_time_at(d->line, 0.5 * (a + b));
-        /* fill order by time: the middle goes between the sub-interval middles around it */
-        int pos = 0;
-        while (pos < m && tsub[pos] <= tsub[m])
-            pos++;
-        for (int j = 0, q = 0; j <= m; j++)
-            order[j] = j == pos ? m : q++;
         size_t steps0 = drv->e->count;
-        int next = 0;
+        int next = 0, mid_done = 0; /* sub-interval middles filled; the middle filled */
         for (;;) {
-            /* the samples inside the last step [tprev, t] */
-            while (next <= m && tsub[order[next]] <= t) {
-                int j = order[next++];
-                double *yj = ysub + (size_t)j * ns;
-                if (tsub[j] >= t || !(t > tprev)) {
-                    memcpy(yj, d->y, ns * sizeof *yj);
-                } else {
-                    double u = tsub[j] > tprev ? (tsub[j] - tprev) / (t - tprev) : 0.0;
-                    for (size_t q = 0; q < ns; q++)
-                        yj[q] = yprev[q] + u * (d->y[q] - yprev[q]);
-                }
+            /* the samples inside the last step [tprev, t] (each from the same two states) */
+            while (next < m && tsub[next] <= t) {
+                interpolate_state(ysub + (size_t)next * ns, yprev, d->y, ns, tprev, t, tsub[next]);
+                next++;
             }
-            if (next > m)
+            if (!mid_done && tsub[m] <= t) {
+                interpolate_state(ysub + (size_t)m * ns, yprev, d->y, ns, tprev, t, tsub[m]);
+                mid_done = 1;
+            }
+            if (next >= m && mid_done)
                 break;
             if (t >= t_end) { /* rounding at the end of the run: the last state */
-                for (; next <= m; next++)
-                    memcpy(ysub + (size_t)order[next] * ns, d->y, ns * sizeof *d->y);
+                for (; next < m; next++)
+                    memcpy(ysub + (size_t)next * ns, d->y, ns * sizeof *d->y);
+                if (!mid_done)
+                    memcpy(ysub + (size_t)m * ns, d->y, ns * sizeof *d->y);
                 break;
             }
             memcpy(yprev, d->y, ns * sizeof *yprev);
@@ -1444,7 +1445,6 @@ cleanup:
     free(yprev);
     free(ysub);
     free(tsub);
-    free(order);
     gsl_odeiv2_driver_free(drv);
     return rc;
 }

@@ -71,10 +71,7 @@ static const rw_cfg_key campaign_keys[] = {
 static int campaign_validate(void *obj, const char *where)
 {
     const rw_case_campaign *c = obj;
-    if (!(c->sub_sample_distance == 0 || c->sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN))
-        return RW_ERROR(RW_EINPUT, "%s.sub_sample_distance: %g m must be 0 (off) or at least %g m", where,
-                        c->sub_sample_distance, RW_DYN_SUB_SAMPLE_MIN);
-    return 0;
+    return rw_dyn_check_sub_sample(c->sub_sample_distance, where);
 }
 
 static const rw_cfg_schema campaign_schema = {

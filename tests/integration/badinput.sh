@@ -111,7 +111,7 @@ has "unknown stepper (--check)" "florence_tram.yaml:"
 check "unknown creep law (--check)" 2 "$rw" --check config/florence_tram.yaml --set dynamics.creep_law=kalkr
 has "unknown creep law (--check)" "creep law 'kalkr' unknown (linear, she, polach, fastsim)"
 check "sub-sample distance below 1 mm" 2 "$rw" --check config/florence_tram.yaml --set campaign.sub_sample_distance=1e-6
-has "sub-sample distance below 1 mm" "sub_sample_distance: 1e-06 m must be 0 (off) or at least 0.001 m"
+has "sub-sample distance below 1 mm" "sub_sample_distance 1e-06 m must be 0 (off) or at least 0.001 m"
 
 case_edit noinclude 's#tracks/rigid.yaml#tracks/no_such_track.yaml#'
 check "missing include" 2 "$rw" --check "$tmp/noinclude.yaml"
