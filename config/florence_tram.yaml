@@ -38,6 +38,11 @@ campaign:
   sub_sample_distance: 0.01  # m: flange impacts (integrator steps < 1 cm, about a contact-patch
                           # length) streamed at 1 cm instead of one state per 0.5 m; without it the
                           # mileage of a step moves by 15 % when the sampling halves (docs/performance.md)
+  wear_substeps: 8         # each 0.4 mm step comes off in 8 parts of 0.05 mm, the contacts of the run
+                          # evaluated again on every intermediate profile (flange pairs re-balanced
+                          # laterally); with one update per run the first notch at the flange fixes the
+                          # contact for the whole step and the mileage is not converged in D_step
+                          # (docs/dynamics.md, "Wear sub-steps")
   report_wheel: leading_left
 
 dynamics:

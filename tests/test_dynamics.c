@@ -14,6 +14,8 @@
 #include "railwear/error.h"
 #include "railwear/kalker.h"
 #include "railwear/line.h"
+#include "railwear/profile.h"
+#include "railwear/wrgeom.h"
 #include "railwear/vehicle.h"
 
 #define G_ACC 9.80665
@@ -484,6 +486,148 @@ static void test_flange_tip_running(void **state)
     rw_vehicle_free(v);
 }
 
+/* ---- kinematic record and replay (wear sub-steps) -------------------------------------- */
+
+/* The S1002 / 60E1 table of a wheelset moved laterally by `shift` on its axle: the
+ * geometry at y is the original one at y - shift, every contact point shifted with it
+ * (what the flange of a profile does when it is worn by `shift` along the lateral
+ * direction, seen from the wheelset centre). */
+typedef struct shifted_geometry {
+    const rw_wrgeom_table *t;
+    double shift;
+} shifted_geometry;
+
+static int shifted_lookup(void *ctx, double y, double yaw, rw_wrgeom_state *out)
+{
+    const shifted_geometry *g = ctx;
+    int rc = rw_wrgeom_table_lookup(g->t, y - g->shift, yaw, out);
+    out->y = y;
+    for (int s = 0; s < 2; s++)
+        for (int i = 0; i < out->side[s].n; i++)
+            out->side[s].p[i].y_track += g->shift;
+    return rc;
+}
+
+typedef struct state_list {
+    size_t n;
+    int wheel[4096], point[4096];
+    double N[4096], angle[4096], y_wheel[4096], xi[4096], eta[4096];
+} state_list;
+
+static int list_push(void *ctx, const rw_contact_state *c)
+{
+    state_list *l = ctx;
+    if (l->n < 4096) {
+        l->wheel[l->n] = c->wheel;
+        l->point[l->n] = c->point;
+        l->N[l->n] = c->N;
+        l->angle[l->n] = c->contact_angle;
+        l->y_wheel[l->n] = c->y_wheel;
+        l->xi[l->n] = c->xi;
+        l->eta[l->n] = c->eta;
+        l->n++;
+    }
+    return 0;
+}
+
+/* A replay on the recorded geometry gives back the run's states bit for bit; on the
+ * geometry shifted by 0.3 mm away from the flanged rail the flange-contact samples are re-balanced by that shift
+ * and give back the run's loads and contact points (the lateral force equation is
+ * solved to 1e-3 of the wheel-pair load); held at the recorded position instead, the
+ * flange loses its load. */
+static void test_replay(void **state)
+{
+    (void)state;
+    rw_profile *w = NULL, *rail = NULL;
+    if (rw_profile_load(&w, "data/profiles/s1002.txt", RW_PROFILE_WHEEL) < 0 ||
+        rw_profile_load(&rail, "data/profiles/60e1.txt", RW_PROFILE_RAIL) < 0) {
+        rw_profile_free(w);
+        rw_profile_free(rail);
+        skip();
+    }
+    rw_wrgeom *g = NULL;
+    rw_wrgeom_table *t = NULL;
+    assert_int_equal(rw_wrgeom_new(&g, w, w, rail, rail, NULL), 0);
+    rw_wrgeom_grid grid = RW_WRGEOM_GRID_INIT;
+    grid.y_min = -0.012;
+    grid.y_max = 0.012;
+    assert_int_equal(rw_wrgeom_table_new(&t, g, &grid), 0);
+    const double r0 = 0.46;
+    rw_vehicle *v = free_wheelset(1500, 700, r0, 0, 2e4);
+    rw_line *L = simple_line(20, 120, 60, 0, 8.0);   /* R 120 m: the outer flange runs against the rail */
+    rw_dyn_options o = RW_DYN_OPTIONS_INIT;
+    rw_dynamics *d = NULL;
+    assert_int_equal(rw_dynamics_new(&d, v, L, NULL, &o), 0);
+    shifted_geometry sg = {t, 0.0};
+    rw_dynamics_set_geometry_fn(d, 0, shifted_lookup, &sg);
+    rw_dyn_record *rec = NULL;
+    assert_int_equal(rw_dyn_record_new(&rec), 0);
+    rw_dynamics_set_record(d, rec);
+    static state_list run, same, moved;
+    memset(&run, 0, sizeof run);
+    memset(&same, 0, sizeof same);
+    memset(&moved, 0, sizeof moved);
+    rw_contact_sink s_run = {list_push, &run}, s_same = {list_push, &same}, s_moved = {list_push, &moved};
+    if (rw_dynamics_run(d, &s_run, NULL, NULL) < 0)
+        fail_msg("run: %s", rw_error_message());
+    rw_dynamics_set_record(d, NULL);
+    assert_int_equal(rw_dyn_record_samples(rec), rw_dynamics_stats(d)->samples);
+    rw_dyn_replay_stats st;
+    assert_int_equal(rw_dynamics_replay(d, rec, 1e-3, &s_same, &st), 0);
+    assert_int_equal(same.n, run.n);
+    for (size_t i = 0; i < run.n; i++) {
+        assert_true(same.N[i] == run.N[i] && same.xi[i] == run.xi[i] && same.y_wheel[i] == run.y_wheel[i]);
+    }
+    assert_true(st.balanced > 0);           /* flange contact in the curve */
+    assert_true(st.max_shift == 0);
+    /* the flanges moved 0.3 mm away from the outer (right) rail, as a worn flange does:
+       re-balanced by 0.3 mm towards it */
+    sg.shift = -0.3e-3;
+    assert_int_equal(rw_dynamics_replay(d, rec, 1e-3, &s_moved, &st), 0);
+    printf("replay: %zu samples, %zu flange samples re-balanced, %zu not, largest shift %.4f mm\n", st.samples,
+           st.balanced, st.unbalanced, st.max_shift * 1e3);
+    assert_int_equal(st.unbalanced, 0);
+    /* the lateral force is not monotone on the flank: a few samples find an equal force
+       a little further on (the nearest root of the bracket), so the largest shift is
+       0.3 mm or a little more; the flange loads and their contact point are the run's */
+    assert_true(st.max_shift > 0.29e-3 && st.max_shift < 0.36e-3);
+    double nf[2] = {0, 0}, yf[2] = {0, 0};
+    const state_list *ls[2] = {&run, &moved};
+    for (int q = 0; q < 2; q++)
+        for (size_t i = 0; i < ls[q]->n; i++)
+            if (fabs(ls[q]->angle[i]) > 0.5) {
+                nf[q] += ls[q]->N[i];
+                yf[q] += ls[q]->N[i] * ls[q]->y_wheel[i];
+            }
+    printf("replay: flange load %.1f vs %.1f kN s, its mean contact point %.3f vs %.3f mm\n", nf[1] * 1e-3,
+           nf[0] * 1e-3, 1e3 * yf[1] / nf[1], 1e3 * yf[0] / nf[0]);
+    assert_true(nf[0] > 0);
+    assert_close(nf[1], nf[0], 0.02, 0);
+    assert_close(yf[1] / nf[1], yf[0] / nf[0], 0, 0.1e-3);
+    /* without the re-balance the flange would lose its load */
+    static state_list fixed;
+    memset(&fixed, 0, sizeof fixed);
+    rw_contact_sink s_fixed = {list_push, &fixed};
+    assert_int_equal(rw_dynamics_replay(d, rec, 0, &s_fixed, &st), 0);
+    double nf_run = 0, nf_fixed = 0;
+    for (size_t i = 0; i < run.n; i++)
+        if (fabs(run.angle[i]) > 0.5)
+            nf_run += run.N[i];
+    for (size_t i = 0; i < fixed.n; i++)
+        if (fabs(fixed.angle[i]) > 0.5)
+            nf_fixed += fixed.N[i];
+    printf("replay: flange load without re-balance %.1f %% of the run's\n", 100 * nf_fixed / nf_run);
+    assert_true(nf_fixed < 0.9 * nf_run);
+    rw_dyn_record_free(rec);
+    rw_dynamics_free(d);
+    rw_line_free(L);
+    rw_vehicle_free(v);
+    rw_wrgeom_table_free(t);
+    rw_wrgeom_free(g);
+    rw_profile_free(w);
+    rw_profile_free(rail);
+}
+
 /* the YAML schema's defaults are RW_DYN_OPTIONS_INIT; units convert */
 static void test_options_schema(void **state)
 {
@@ -526,6 +670,7 @@ int main(void)
         cmocka_unit_test(test_sub_sampling),
         cmocka_unit_test(test_she_matches_creep_module),
         cmocka_unit_test(test_flange_tip_running),
+        cmocka_unit_test(test_replay),
         cmocka_unit_test(test_options_schema),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -40,6 +40,7 @@ typedef struct rw_case_campaign {
     int update_rail;          /* 0: keep the rail profiles new (wheel evolution only) */
     double sample_distance;   /* contact states streamed every this many metres, m */
     double sub_sample_distance; /* m: finer sub-intervals where the integrator steps are shorter */
+    int wear_substeps;        /* profile updates per dynamics run (kinematic replay between them) */
     char *report_wheel;       /* wheel reported first and compared with measurements */
 } rw_case_campaign;
 

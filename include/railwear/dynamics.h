@@ -158,6 +158,37 @@ int rw_dynamics_set_initial(rw_dynamics *dyn, size_t body, double y, double yaw,
 int rw_dynamics_run(rw_dynamics *dyn, const rw_contact_sink *sink, rw_dyn_progress_fn progress,
                     void *progress_ctx);
 
+/* ---- kinematic record and replay (wear sub-steps, campaign.wear_substeps) ----------------
+ * A record keeps, for every sample of a run, its time, the distance it stands for, the
+ * whole state vector and, per wheel pair, the total lateral wheel-rail force and whether
+ * a flange (or check-lip) point carried load.  rw_dynamics_replay evaluates the contacts
+ * of every recorded sample again on the integrator's current geometry tables (e.g. after
+ * a part of the step's wear was removed from the profiles) and pushes the new states to
+ * the sink, without integrating: the vehicle runs as recorded, except that a wheel pair
+ * that was in flange contact is moved laterally (by at most max_shift) until its lateral
+ * wheel-rail force equals the recorded one again -- the suspension and inertia forces on
+ * it are those of the run, so the worn flange stays pressed against the rail instead of
+ * losing contact (quasi-static re-balance, docs/dynamics.md). */
+typedef struct rw_dyn_record rw_dyn_record;
+int rw_dyn_record_new(rw_dyn_record **out);
+void rw_dyn_record_free(rw_dyn_record *rec);
+void rw_dyn_record_clear(rw_dyn_record *rec);
+size_t rw_dyn_record_samples(const rw_dyn_record *rec);
+/* Record the samples of the following runs into rec (appended; NULL: stop). */
+void rw_dynamics_set_record(rw_dynamics *dyn, rw_dyn_record *rec);
+
+typedef struct rw_dyn_replay_stats {
+    size_t samples;       /* samples replayed */
+    size_t balanced;      /* pair evaluations re-balanced laterally */
+    size_t unbalanced;    /* flange pairs whose force could not be matched within max_shift (kept) */
+    double max_shift;     /* largest lateral move applied, m */
+} rw_dyn_replay_stats;
+
+/* Replay rec (made by an integrator of the same vehicle and options) on dyn's current
+ * geometry.  max_shift, m: bound of the lateral re-balance (0: none). */
+int rw_dynamics_replay(rw_dynamics *dyn, const rw_dyn_record *rec, double max_shift,
+                       const rw_contact_sink *sink, rw_dyn_replay_stats *stats);
+
 /* Current state of a body: out[4] = y, yaw, ydot, yawdot (valid inside the
  * progress callback and after a run). */
 int rw_dynamics_body_state(const rw_dynamics *dyn, size_t body, double out[4]);

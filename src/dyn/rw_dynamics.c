@@ -111,7 +111,21 @@ struct rw_dynamics {
     void *ratio_ctx;
     void (*ratio_free)(void *);
     int (*ratio_prepare)(void *);
+    rw_dyn_record *record;           /* samples recorded for a replay, or NULL */
 };
+
+/* Samples of a run kept for rw_dynamics_replay (dynamics.h). */
+struct rw_dyn_record {
+    size_t nstate, np;               /* set by the first sample */
+    size_t n, cap;
+    double *t, *ds;                  /* per sample */
+    double *y;                       /* n * nstate */
+    double *fy;                      /* n * np: lateral wheel-rail force on each pair, N */
+    unsigned char *flange;           /* n * np: a flange / check-lip point carried load */
+};
+
+/* contact angle above which a loaded point counts as flange (or check-lip) contact */
+#define FLANGE_ANGLE 0.5
 
 /* ---- options schema -------------------------------------------------------------------- */
 
@@ -1209,60 +1223,309 @@ static const gsl_odeiv2_step_type *stepper_type(const char *name)
 
 /* ---- sampling -------------------------------------------------------------------------- */
 
+/* ---- samples: contact states to the sink, kinematic record, replay -------------------- */
+
+/* The contact states of wheel pair k, evaluated in po, to the sink; creep work. */
+static int push_pair(rw_dynamics *d, size_t k, const track_ctx *tc, const pair_out *po, double t, double ds,
+                     const rw_contact_sink *sink)
+{
+    for (int s = 0; s < 2; s++) {
+        const wheel_eval *w = &po->w[s];
+        for (int i = 0; i < w->n; i++) {
+            const cpoint *p = &w->p[i];
+            if (!(p->N > 0))
+                continue;
+            int wheel = (int)(2 * k) + s;
+            d->work[wheel] += fabs(p->Fx * p->xi + p->Fy * p->eta + p->Mz * p->phi) * ds;
+            if (!sink || !sink->push)
+                continue;
+            rw_contact_state cs;
+            memset(&cs, 0, sizeof cs);
+            cs.wheel = wheel;
+            cs.side = s;
+            cs.point = i;
+            cs.t = t;
+            cs.distance = tc->s;
+            cs.ds = ds;
+            cs.y_wheel = p->g->y_wheel;
+            cs.y_rail = p->g->y_rail;
+            cs.s_wheel = p->g->s_wheel;
+            cs.s_rail = p->g->s_rail;
+            cs.contact_angle = p->g->contact_angle;
+            cs.rolling_radius = p->g->rolling_radius;
+            cs.N = p->N;
+            cs.a = p->a;
+            cs.b = p->b;
+            cs.penetration = p->pen;
+            cs.V = tc->Veff;
+            cs.xi = p->xi;
+            cs.eta = p->eta;
+            cs.phi = p->phi;
+            cs.mu = p->mu;
+            cs.Fx = p->Fx;
+            cs.Fy = p->Fy;
+            cs.Mz = p->Mz;
+            cs.G = d->el.G;
+            cs.nu = d->el.nu;
+            cs.temperature = d->opt.temperature;
+            int rc = sink->push(sink->ctx, &cs);
+            if (rc < 0)
+                return rc;
+        }
+    }
+    return 0;
+}
+
+static int pair_in_flange_contact(const pair_out *po)
+{
+    for (int s = 0; s < 2; s++)
+        for (int i = 0; i < po->w[s].n; i++)
+            if (po->w[s].p[i].N > 0 && fabs(po->w[s].p[i].g->contact_angle) > FLANGE_ANGLE)
+                return 1;
+    return 0;
+}
+
+static int record_grow(rw_dyn_record *r, size_t nstate, size_t np)
+{
+    if (r->n == 0 && r->cap == 0) {
+        r->nstate = nstate;
+        r->np = np;
+    }
+    if (r->nstate != nstate || r->np != np)
+        return RW_ERROR(RW_EINPUT, "dynamics: a kinematic record holds %zu states and %zu pairs, not %zu and %zu",
+                        r->nstate, r->np, nstate, np);
+    if (r->n < r->cap)
+        return 0;
+    size_t cap = r->cap ? 2 * r->cap : 4096;
+    double *t = realloc(r->t, cap * sizeof *t);
+    if (t) r->t = t;
+    double *ds = t ? realloc(r->ds, cap * sizeof *ds) : NULL;
+    if (ds) r->ds = ds;
+    double *y = ds ? realloc(r->y, cap * nstate * sizeof *y) : NULL;
+    if (y) r->y = y;
+    double *fy = y ? realloc(r->fy, cap * np * sizeof *fy) : NULL;
+    if (fy) r->fy = fy;
+    unsigned char *fl = fy ? realloc(r->flange, cap * np) : NULL;
+    if (!fl)
+        return RW_ERROR(RW_ENOMEM, "dynamics: out of memory for %zu recorded samples", cap);
+    r->flange = fl;
+    r->cap = cap;
+    return 0;
+}
+
 static int emit_samples(rw_dynamics *d, double t, const double *y, double ds, const rw_contact_sink *sink)
 {
     track_ctx tc;
     track_at(d, t, &tc);
+    rw_dyn_record *r = d->record;
+    if (r) {
+        RW_CHECK(record_grow(r, d->nstate, d->np));
+        r->t[r->n] = t;
+        r->ds[r->n] = ds;
+        memcpy(r->y + r->n * d->nstate, y, d->nstate * sizeof *y);
+    }
     for (size_t k = 0; k < d->np; k++) {
         pair_out po;
         RW_CHECK(eval_pair(d, k, &tc, y, &po, NULL));
-        for (int s = 0; s < 2; s++) {
-            const wheel_eval *w = &po.w[s];
-            for (int i = 0; i < w->n; i++) {
-                const cpoint *p = &w->p[i];
-                if (!(p->N > 0))
-                    continue;
-                int wheel = (int)(2 * k) + s;
-                d->work[wheel] += fabs(p->Fx * p->xi + p->Fy * p->eta + p->Mz * p->phi) * ds;
-                if (!sink || !sink->push)
-                    continue;
-                rw_contact_state cs;
-                memset(&cs, 0, sizeof cs);
-                cs.wheel = wheel;
-                cs.side = s;
-                cs.point = i;
-                cs.t = t;
-                cs.distance = tc.s;
-                cs.ds = ds;
-                cs.y_wheel = p->g->y_wheel;
-                cs.y_rail = p->g->y_rail;
-                cs.s_wheel = p->g->s_wheel;
-                cs.s_rail = p->g->s_rail;
-                cs.contact_angle = p->g->contact_angle;
-                cs.rolling_radius = p->g->rolling_radius;
-                cs.N = p->N;
-                cs.a = p->a;
-                cs.b = p->b;
-                cs.penetration = p->pen;
-                cs.V = tc.Veff;
-                cs.xi = p->xi;
-                cs.eta = p->eta;
-                cs.phi = p->phi;
-                cs.mu = p->mu;
-                cs.Fx = p->Fx;
-                cs.Fy = p->Fy;
-                cs.Mz = p->Mz;
-                cs.G = d->el.G;
-                cs.nu = d->el.nu;
-                cs.temperature = d->opt.temperature;
-                int rc = sink->push(sink->ctx, &cs);
-                if (rc < 0)
-                    return rc;
-            }
+        if (r) {
+            r->fy[r->n * d->np + k] = po.Fy;
+            r->flange[r->n * d->np + k] = (unsigned char)pair_in_flange_contact(&po);
         }
+        RW_CHECK(push_pair(d, k, &tc, &po, t, ds, sink));
     }
+    if (r)
+        r->n++;
     d->stats.samples++;
     return 0;
+}
+
+int rw_dyn_record_new(rw_dyn_record **out)
+{
+    *out = calloc(1, sizeof **out);
+    return *out ? 0 : RW_ERROR(RW_ENOMEM, "out of memory");
+}
+
+void rw_dyn_record_free(rw_dyn_record *r)
+{
+    if (!r)
+        return;
+    free(r->t);
+    free(r->ds);
+    free(r->y);
+    free(r->fy);
+    free(r->flange);
+    free(r);
+}
+
+void rw_dyn_record_clear(rw_dyn_record *r)
+{
+    if (r)
+        r->n = 0;
+}
+
+size_t rw_dyn_record_samples(const rw_dyn_record *r)
+{
+    return r ? r->n : 0;
+}
+
+void rw_dynamics_set_record(rw_dynamics *d, rw_dyn_record *r)
+{
+    d->record = r;
+}
+
+/* Move pair k's body laterally (y[4 body], by at most max_shift) until the lateral
+ * wheel-rail force equals target again; po holds the evaluation at the accepted
+ * position.  In flange contact the force is not monotone in y (with the quasi-static
+ * wheel loads it follows Q tan(delta) of the flange angle at the contact, which falls
+ * beyond the steepest point of the flank), so the nearest root is bracketed by steps
+ * doubling from 0.02 mm on both sides, then refined by the Illinois method; a jump of
+ * the force (the contact changing branch) counts as the root when the bracket has
+ * shrunk to 1 um.  Returns 1 when balanced, 0 when the force could not be matched (the
+ * recorded position is kept). */
+static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y, double target, double max_shift,
+                        pair_out *po, double *shift)
+{
+    double *yb = y + 4 * d->pairs[k].body, y0 = *yb;
+    double tol = 1e-3 * d->pairs[k].load;
+    *shift = 0;
+    RW_CHECK(eval_pair(d, k, tc, y, po, NULL));
+    double g0 = po->Fy - target;
+    if (fabs(g0) <= tol)
+        return 1;
+    double xp[2] = {0, 0}, gp[2] = {g0, g0}; /* last probe on the + and - side */
+    double a = 0, ga = g0, b = 0, gb = g0, h = 2e-5, xbest = 0, gbest = g0;
+    int bracketed = 0;
+    for (;;) {
+        for (int side = 0; side < 2 && !bracketed; side++) {
+            double x = side == 0 ? h : -h;
+            *yb = y0 + x;
+            if (eval_pair(d, k, tc, y, po, NULL) < 0)
+                continue;
+            double g = po->Fy - target;
+            if (fabs(g) < fabs(gbest)) {
+                xbest = x;
+                gbest = g;
+            }
+            if (g * gp[side] <= 0) {
+                a = xp[side];
+                ga = gp[side];
+                b = x;
+                gb = g;
+                bracketed = 1;
+            }
+            xp[side] = x;
+            gp[side] = g;
+        }
+        if (bracketed || h >= max_shift)
+            break;
+        h = fmin(2 * h, max_shift);
+    }
+    if (bracketed) {
+        for (int it = 0; it < 60 && fabs(gb) > tol && fabs(b - a) > 1e-6; it++) {
+            double c = b - gb * (b - a) / (gb - ga);
+            *yb = y0 + c;
+            if (eval_pair(d, k, tc, y, po, NULL) < 0) {
+                bracketed = 0;
+                break;
+            }
+            double gc = po->Fy - target;
+            if (gc * gb < 0) {
+                a = b;
+                ga = gb;
+            } else {
+                ga *= 0.5;
+            }
+            b = c;
+            gb = gc;
+        }
+    }
+    if (!bracketed) {
+        /* no sign change: the recorded force is the largest the flank can give (the
+           contact at its steepest point); take the position closest to it by a
+           golden-section search of |residual| around the best probe, accepted within
+           2 % of the pair load */
+        double lo = xbest - 2.0 / 3.0 * fabs(xbest) - 2e-5, hi = xbest + 2.0 / 3.0 * fabs(xbest) + 2e-5;
+        const double gr = 0.5 * (sqrt(5.0) - 1);
+        for (int it = 0; it < 24 && hi - lo > 1e-7; it++) {
+            double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), g1, g2;
+            *yb = y0 + x1;
+            g1 = eval_pair(d, k, tc, y, po, NULL) < 0 ? INFINITY : fabs(po->Fy - target);
+            *yb = y0 + x2;
+            g2 = eval_pair(d, k, tc, y, po, NULL) < 0 ? INFINITY : fabs(po->Fy - target);
+            if (g1 < fabs(gbest)) { xbest = x1; gbest = g1; }
+            if (g2 < fabs(gbest)) { xbest = x2; gbest = g2; }
+            if (g1 < g2)
+                hi = x2;
+            else
+                lo = x1;
+        }
+        if (fabs(gbest) <= 20 * tol && fabs(xbest) <= max_shift) {
+            bracketed = 1;
+            b = xbest;
+            gb = 0; /* accepted */
+            a = b;
+        }
+    }
+    if (!bracketed || (fabs(gb) > tol && fabs(b - a) > 1e-6)) {
+        *yb = y0;
+        rw_error_clear();
+        RW_CHECK(eval_pair(d, k, tc, y, po, NULL));
+        return 0;
+    }
+    if (*yb != y0 + b) {
+        *yb = y0 + b;
+        RW_CHECK(eval_pair(d, k, tc, y, po, NULL));
+    }
+    *shift = b;
+    return 1;
+}
+
+int rw_dynamics_replay(rw_dynamics *d, const rw_dyn_record *r, double max_shift, const rw_contact_sink *sink,
+                       rw_dyn_replay_stats *stats)
+{
+    rw_dyn_replay_stats st = {0};
+    if (r->n > 0 && (r->nstate != d->nstate || r->np != d->np))
+        return RW_ERROR(RW_EINPUT, "dynamics: the kinematic record (%zu states, %zu pairs) is not of this vehicle "
+                        "(%zu states, %zu pairs)", r->nstate, r->np, d->nstate, d->np);
+    for (size_t k = 0; k < d->np; k++)
+        if (!d->pairs[k].fn)
+            return RW_ERROR(RW_EINPUT, "dynamics: wheel pair %zu has no contact geometry", k);
+    if (d->ratio_fn && d->ratio_prepare)
+        RW_CHECK(d->ratio_prepare(d->ratio_ctx));
+    memset(d->work, 0, 2 * d->np * sizeof *d->work);
+    double *y = malloc(d->nstate * sizeof *y);
+    if (!y)
+        return RW_ERROR(RW_ENOMEM, "dynamics: replay state");
+    int rc = 0;
+    for (size_t i = 0; i < r->n && rc == 0; i++) {
+        track_ctx tc;
+        track_at(d, r->t[i], &tc);
+        for (size_t k = 0; k < d->np && rc == 0; k++) {
+            memcpy(y, r->y + i * d->nstate, d->nstate * sizeof *y);
+            pair_out po;
+            if (r->flange[i * d->np + k] && max_shift > 0) {
+                double sh = 0;
+                rc = balance_pair(d, k, &tc, y, r->fy[i * d->np + k], max_shift, &po, &sh);
+                if (rc == 1) {
+                    st.balanced++;
+                    if (fabs(sh) > st.max_shift)
+                        st.max_shift = fabs(sh);
+                    rc = 0;
+                } else if (rc == 0) {
+                    st.unbalanced++;
+                }
+            } else {
+                rc = eval_pair(d, k, &tc, y, &po, NULL);
+            }
+            if (rc == 0)
+                rc = push_pair(d, k, &tc, &po, r->t[i], r->ds[i], sink);
+        }
+        st.samples++;
+    }
+    free(y);
+    if (stats)
+        *stats = st;
+    return rc;
 }
 
 int rw_dynamics_pair_forces(rw_dynamics *d, size_t pair, rw_dyn_pair_forces *out)

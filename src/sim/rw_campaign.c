@@ -247,8 +247,12 @@ static int segment_bounds(rw_campaign *cp)
     cp->seg_dyn = calloc((size_t)n, sizeof *cp->seg_dyn);
     cp->seg_vert = calloc((size_t)n, sizeof *cp->seg_vert);
     cp->seg_bounds = calloc((size_t)n + 1, sizeof *cp->seg_bounds);
-    if (!cp->seg_dyn || !cp->seg_vert || !cp->seg_bounds)
+    cp->seg_rec = calloc((size_t)n, sizeof *cp->seg_rec);
+    if (!cp->seg_dyn || !cp->seg_vert || !cp->seg_bounds || !cp->seg_rec)
         return RW_ERROR(RW_ENOMEM, "out of memory");
+    if (cp->c->campaign.wear_substeps > 1)
+        for (int k = 0; k < n; k++)
+            RW_CHECK(rw_dyn_record_new(&cp->seg_rec[k]));
     double s0 = 0, s1 = cp->line_length;
     cp->seg_bounds[0] = s0;
     cp->seg_bounds[n] = s1;
@@ -306,7 +310,7 @@ static int flush_states(rw_campaign *cp)
 static int campaign_push(void *ctx, const rw_contact_state *st)
 {
     rw_campaign *cp = ctx;
-    if (st->wheel >= 0 && st->wheel < cp->nwheels && st->N > 0) {
+    if (!cp->replaying && st->wheel >= 0 && st->wheel < cp->nwheels && st->N > 0) {
         double y = st->y_wheel;
         long bin = lround(floor((y - RW_HIST_Y0) / RW_HIST_DY));
         if (bin >= 0 && bin < RW_HIST_N)
@@ -317,7 +321,7 @@ static int campaign_push(void *ctx, const rw_contact_state *st)
                 st->wheel, st->side, st->point, st->t, st->distance, st->y_wheel * 1e3, st->y_rail * 1e3,
                 st->contact_angle * 180.0 / M_PI, st->rolling_radius * 1e3, st->ds, st->N, st->a * 1e3,
                 st->b * 1e3, st->V, st->xi, st->eta, st->phi, st->mu, st->Fx, st->Fy);
-    if (cp->iacc)
+    if (cp->iacc && !cp->replaying)
         RW_CHECK(rw_indices_acc_push(cp->iacc, st));
     cp->buf[cp->nbuf++] = *st;
     return cp->nbuf == RW_STATE_BUFFER ? flush_states(cp) : 0;
@@ -359,6 +363,7 @@ typedef struct seg_run {
     int rc;
     char msg[600];
     rw_safety_summary safety;  /* this segment's warnings, merged in order afterwards */
+    rw_dyn_replay_stats replay; /* of a replay */
 } seg_run;
 
 static int seg_push(void *ctx, const rw_contact_state *st)
@@ -398,10 +403,17 @@ static int seg_progress(void *ctx, const rw_dyn_progress *p)
     return 0;
 }
 
+static void replay_log(const rw_dyn_replay_stats *st, int segment)
+{
+    rw_log_debug("replay of run segment %d: %zu samples, %zu flange pairs re-balanced (largest shift %.3f mm), "
+                 "%zu not", segment, st->samples, st->balanced, st->max_shift * 1e3, st->unbalanced);
+}
+
 /* Run the segments in parallel, each into its own buffer, then hand every state
- * to `sink` in line order, as one run would. */
+ * to `sink` in line order, as one run would.  replay_shift >= 0: replay each segment's
+ * kinematic record on the current geometry instead (rw_dynamics_replay, that bound). */
 static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const rw_contact_sink *sink,
-                        double *wall_s, double *sim_s)
+                        double replay_shift, double *wall_s, double *sim_s)
 {
     int n = cp->nseg, rc = 0;
     seg_run *runs = calloc((size_t)n, sizeof *runs);
@@ -436,7 +448,10 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
         r->k = k;
         r->fraction = fraction;
         rw_contact_sink mine = {seg_push, r};
-        r->rc = rw_safety_run(&cp->c->safety, info, cp->seg_dyn[k], &mine, seg_progress, r, &r->safety);
+        if (replay_shift >= 0)
+            r->rc = rw_dynamics_replay(cp->seg_dyn[k], cp->seg_rec[k], replay_shift, &mine, &r->replay);
+        else
+            r->rc = rw_safety_run(&cp->c->safety, info, cp->seg_dyn[k], &mine, seg_progress, r, &r->safety);
         if (r->rc < 0)
             snprintf(r->msg, sizeof r->msg, "%s", rw_error_message());
     }
@@ -451,11 +466,15 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
                                                         cp->seg_bounds[k], cp->seg_bounds[k + 1], runs[k].msg);
             break;
         }
-        const rw_dyn_stats *ds = rw_dynamics_stats(cp->seg_dyn[k]);
-        *sim_s += ds->sim_time;
-        rw_safety_summary_merge(&cp->safety, &runs[k].safety);
-        rw_log_debug("run segment %d (s = %.0f .. %.0f m): %.1f s simulated in %.1f s", k + 1, cp->seg_bounds[k],
-                     cp->seg_bounds[k + 1], ds->sim_time, ds->wall_time);
+        if (replay_shift >= 0) {
+            replay_log(&runs[k].replay, k + 1);
+        } else {
+            const rw_dyn_stats *ds = rw_dynamics_stats(cp->seg_dyn[k]);
+            *sim_s += ds->sim_time;
+            rw_safety_summary_merge(&cp->safety, &runs[k].safety);
+            rw_log_debug("run segment %d (s = %.0f .. %.0f m): %.1f s simulated in %.1f s", k + 1, cp->seg_bounds[k],
+                         cp->seg_bounds[k + 1], ds->sim_time, ds->wall_time);
+        }
         for (size_t i = 0; i < runs[k].n && rc == 0; i++)
             rc = sink->push(sink->ctx, &runs[k].st[i]);
     }
@@ -472,8 +491,11 @@ static void campaign_free(rw_campaign *cp)
         rw_dynamics_free(cp->seg_dyn[k]);
         if (cp->seg_vert)
             rw_vertical_free(cp->seg_vert[k]);
+        if (cp->seg_rec)
+            rw_dyn_record_free(cp->seg_rec[k]);
     }
     free(cp->seg_dyn);
+    free(cp->seg_rec);
     free(cp->seg_vert);
     free(cp->seg_bounds);
     for (size_t p = 0; p < cp->npairs; p++) {
@@ -612,16 +634,12 @@ static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_run_option
 
 /* ---- one wheel step ------------------------------------------------------------------ */
 
-static int wheel_step(rw_campaign *cp, rw_step_record *rec)
+/* The contact states of one pass over the line into the damage sinks: the dynamics
+ * run (replay_shift < 0; recorded when the step is cut into wear sub-steps), or a
+ * replay of its record on the current profiles (that lateral bound, dynamics.h). */
+static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, double replay_shift)
 {
     const rw_case *c = cp->c;
-    size_t n = cp->wgrid.n;
-    const rw_temperature_schedule *ts = &c->temperature_schedule;
-    double ambient = c->damage.ambient_temperature;
-    if (ts->nat > 0) /* 000 §4: the mild-regime slope follows the month's temperature */
-        ambient = rw_temperature_schedule_at(ts, ts->by == RW_TSCHED_MILEAGE ? cp->mileage_km
-                                                                             : (double)(cp->wheel_step + 1), ambient);
-    rec->ambient_temperature = ambient;
     for (int w = 0; w < cp->nwheels; w++) {
         rw_wearacc_reset(cp->acc[w]);
         rw_wearacc_set_ambient_temperature(cp->acc[w], ambient);
@@ -629,9 +647,11 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
         RW_CHECK(rw_wearacc_begin_case(cp->acc[w], 1.0, cp->line_length));
     }
     cp->nbuf = 0;
-    if (cp->iacc)
+    cp->replaying = replay_shift >= 0;
+    if (cp->iacc && !cp->replaying)
         rw_indices_acc_reset(cp->iacc);
-    memset(cp->hist, 0, (size_t)cp->nwheels * RW_HIST_N * sizeof(double));
+    if (!cp->replaying)
+        memset(cp->hist, 0, (size_t)cp->nwheels * RW_HIST_N * sizeof(double));
     rw_contact_sink inner = {campaign_push, cp}, sink = inner;
     if (cp->thermal) {
         /* tread temperature sets T, G and nu of every state before the damage sinks (001 §4.2) */
@@ -639,7 +659,7 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
         sink = rw_thermal_sink(cp->thermal, &inner);
     }
     rw_atomic_file states = {0};
-    if (c->output.contact_states)
+    if (c->output.contact_states && !cp->replaying)
         RW_CHECK(states_open(cp, &states));
     /* running safety (safety.h): every state checked for wheel climb, lost contact,
        lateral excursion beyond the geometry tables and NaN, before the sinks */
@@ -647,8 +667,18 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
                                       c->dynamics.y_range, c->campaign.sample_distance, cp->rail_step + 1,
                                       cp->wheel_step + 1};
     double seg_wall = 0, seg_sim = 0;
-    int rc = cp->nseg > 1 ? run_segments(cp, &safety_info, &sink, &seg_wall, &seg_sim)
-                          : rw_safety_run(&c->safety, &safety_info, cp->dyn, &sink, dyn_progress, cp, &cp->safety);
+    int rc = 0;
+    if (cp->nseg > 1) {
+        rc = run_segments(cp, &safety_info, &sink, replay_shift, &seg_wall, &seg_sim);
+    } else if (cp->replaying) {
+        rw_dyn_replay_stats rs;
+        rc = rw_dynamics_replay(cp->dyn, cp->seg_rec[0], replay_shift, &sink, &rs);
+        if (rc == 0)
+            replay_log(&rs, 1);
+    } else {
+        rc = rw_safety_run(&c->safety, &safety_info, cp->dyn, &sink, dyn_progress, cp, &cp->safety);
+    }
+    cp->replaying = 0;
     if (rc == 0 && cp->thermal)
         rc = rw_thermal_flush(cp->thermal);
     if (rc == 0)
@@ -662,9 +692,12 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
     }
     if (rc < 0) {
         if (rc != RW_EINTERRUPT)
-            rw_error_prefix("dynamics of wheel step %d, rail step %d: ", cp->wheel_step + 1, cp->rail_step + 1);
+            rw_error_prefix("%s of wheel step %d, rail step %d: ", replay_shift >= 0 ? "replay" : "dynamics",
+                            cp->wheel_step + 1, cp->rail_step + 1);
         return rc;
     }
+    if (replay_shift >= 0)
+        return 0;
     rw_step_indices_init(&rec->indices);
     if (cp->iacc) {
         /* indices of the profiles this step ran on (001 §5), at the mileage it started */
@@ -681,6 +714,17 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
     const rw_dyn_stats *ds = rw_dynamics_stats(cp->dyn);
     rec->dyn_wall_s = cp->nseg > 1 ? seg_wall : ds->wall_time;
     rec->dyn_sim_s = cp->nseg > 1 ? seg_sim : ds->sim_time;
+    return 0;
+}
+
+/* Remove the accumulated wear from the wheels, scaled so that the deepest smoothed
+ * wheel wear is depth_target (002 eq. 28); cracks and the virtual rail wear follow
+ * the same mileage. */
+static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target)
+{
+    const rw_case *c = cp->c;
+    size_t n = cp->wgrid.n;
+    int rc;
     double L = rw_wearacc_represented_length(cp->acc[0]);
     /* rail wear per passage: every wheel of the vehicle, in wheel order */
     memset(cp->rail_run, 0, 2 * cp->rgrid.n * sizeof(double));
@@ -692,19 +736,20 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
                 rr[i] += rd[i];
         }
 
-    /* one scale for all wheels: the deepest smoothed wheel wear = D_step^w (002 eq. 28) */
+    /* one scale for all wheels: the deepest smoothed wheel wear = depth_target (002 eq. 28) */
     const double **raws = cp->raw_ptrs;
     for (int w = 0; w < cp->nwheels; w++)
         raws[w] = rw_wearacc_wheel_depth(cp->acc[w], w);
     double scale = 0;
-    rc = rw_update_common_scale(&scale, raws, (size_t)cp->nwheels, n, cp->wgrid.ds,
-                                c->campaign.wheel_step_depth, &c->update, cp->work);
+    rc = rw_update_common_scale(&scale, raws, (size_t)cp->nwheels, n, cp->wgrid.ds, depth_target, &c->update,
+                                cp->work);
     if (rc < 0) {
         rw_error_prefix("wheel step %d of rail step %d produced no wheel wear (is any contact slipping?): ",
                         cp->wheel_step + 1, cp->rail_step + 1);
         return rc;
     }
-    rec->km_step = L * scale / 1000.0;
+    double km = L * scale / 1000.0;
+    rec->km_step += km;
 
     /* wheels: scale, smooth, remove along the normal; cracks (004 eqs. 12-17) */
     double *depth = cp->work;
@@ -738,9 +783,54 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
         const double *rd = cp->rail_run + (size_t)side * cp->rgrid.n;
         double *rv = cp->rail_virtual + (size_t)side * cp->rgrid.n;
         for (size_t i = 0; i < cp->rgrid.n; i++)
-            rv[i] += rec->km_step * rd[i];
+            rv[i] += km * rd[i];
     }
-    cp->rail_virtual_weight += rec->km_step;
+    cp->rail_virtual_weight += km;
+    if (rec->nsub < RW_MAX_SUBSTEPS) {
+        const double *cum = cp->wheel_wear_cum + (size_t)cp->report_wheel * n;
+        double deepest = 0;
+        for (size_t i = 0; i < n; i++)
+            deepest = cum[i] > deepest ? cum[i] : deepest;
+        rec->sub_km[rec->nsub] = cp->mileage_km + rec->km_step;
+        rec->sub_depth[rec->nsub++] = deepest;
+    }
+    return 0;
+}
+
+static int wheel_step(rw_campaign *cp, rw_step_record *rec)
+{
+    const rw_case *c = cp->c;
+    const rw_temperature_schedule *ts = &c->temperature_schedule;
+    double ambient = c->damage.ambient_temperature;
+    if (ts->nat > 0) /* 000 §4: the mild-regime slope follows the month's temperature */
+        ambient = rw_temperature_schedule_at(ts, ts->by == RW_TSCHED_MILEAGE ? cp->mileage_km
+                                                                             : (double)(cp->wheel_step + 1), ambient);
+    rec->ambient_temperature = ambient;
+    /* wear sub-steps (campaign.wear_substeps): the step's wear comes off in nsub equal
+     * parts; after each part the contacts of the recorded run are evaluated again on the
+     * intermediate profiles, the flange-contact pairs moved laterally until their
+     * lateral force is the run's again, so the wear distribution follows the profile as
+     * it wears instead of staying the new profile's for the whole step */
+    int nsub = c->campaign.wear_substeps > 1 ? c->campaign.wear_substeps : 1;
+    double part = c->campaign.wheel_step_depth / nsub;
+    rec->km_step = 0;
+    rec->nsub = 0;
+    for (int k = 0; k < cp->nseg; k++)
+        if (cp->seg_rec[k]) {
+            rw_dyn_record_clear(cp->seg_rec[k]);
+            rw_dynamics_set_record(cp->seg_dyn[k], cp->seg_rec[k]);
+        }
+    for (int j = 0; j < nsub; j++) {
+        double shift = -1;
+        if (j > 0) {
+            /* a flange worn by j parts along its normal (>= 29 deg) moves the pair by at
+               most j part / sin(29 deg) ~ 2.1 j part: bound 3 j part */
+            RW_CHECK(refresh_geometry(cp));
+            shift = 3.0 * part * j;
+        }
+        RW_CHECK(accumulate(cp, rec, ambient, shift));
+        RW_CHECK(remove_wear(cp, rec, part));
+    }
     return 0;
 }
 

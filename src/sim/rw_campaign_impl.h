@@ -34,6 +34,8 @@ typedef struct rw_wheel_record {
     int crack_zone;         /* RW_ZONE_* of the deepest crack, -1 none */
 } rw_wheel_record;
 
+#define RW_MAX_SUBSTEPS 64         /* campaign.wear_substeps upper bound */
+
 typedef struct rw_step_record {
     int rail_step, wheel_step;     /* from 1 */
     double km_step;                /* km run by this wheel state */
@@ -45,6 +47,9 @@ typedef struct rw_step_record {
     int nwheels;
     rw_wheel_record *wheels;
     rw_step_indices indices;       /* performance indices of the step (if enabled) */
+    int nsub;                      /* wear sub-steps done (campaign.wear_substeps; not checkpointed) */
+    double sub_km[RW_MAX_SUBSTEPS];    /* wheel mileage at the end of each, km */
+    double sub_depth[RW_MAX_SUBSTEPS]; /* deepest cumulative wear of the reported wheel then, m */
 } rw_step_record;
 
 typedef struct rw_rail_record {
@@ -73,6 +78,8 @@ typedef struct rw_campaign {
     rw_dynamics *dyn;          /* the run's integrator (segment 1 when the run is cut) */
     int nseg;                  /* dynamics.segments: independent runs along the line */
     rw_dynamics **seg_dyn;     /* nseg integrators (seg_dyn[0] == dyn) */
+    rw_dyn_record **seg_rec;   /* per segment: kinematic record of the run (wear_substeps > 1), or NULL */
+    int replaying;             /* the states come from a replay (no histogram, indices, states file) */
     struct rw_vertical **seg_vert; /* per segment: dynamic wheel loads (vertical.h), or NULL */
     double *seg_bounds;        /* nseg + 1 positions along the line, m */
     rw_thermal *thermal;       /* tread temperature model, or NULL */

@@ -5,6 +5,7 @@
  *   steps/rRR_wWW/wheel_<name>.txt               every wheel after the step (mm)
  *   steps/rRR_wWW/wear.csv                       cumulative wear and crack depth per wheel
  *   steps/rRR_wWW/contact_points.csv             contact-point distribution per wheel
+ *   steps/rRR_wWW/substeps.csv                   mileage and deepest wear after each wear sub-step
  *   steps/rRR_wWW/rcf_indices.csv, shakedown_map.csv  RCF risk-index distributions (rcf on)
  *   rail_steps/rRR/rail_left.txt, rail_right.txt, rail_wear.csv
  *   refdims.csv                                  reference dimensions of every wheel and step
@@ -126,6 +127,20 @@ static int write_hist_csv(rw_campaign *cp, const char *rel)
             fprintf(f.fp, ",%.6g", cp->hist[(size_t)w * RW_HIST_N + b] / cp->line_length);
         fprintf(f.fp, "\n");
     }
+    return commit(&f);
+}
+
+/* substeps.csv: the mileage and the deepest cumulative wear of the reported wheel at the
+ * end of every wear sub-step of the step (campaign.wear_substeps > 1) */
+static int write_substeps_csv(rw_campaign *cp, const rw_step_record *rec, const char *rel)
+{
+    rw_atomic_file f;
+    RW_CHECK(open_out(&f, cp, rel));
+    fprintf(f.fp, "# end of each wear sub-step of the step: wheel mileage in the rail step and the deepest\n"
+                  "# cumulative wear of the reported wheel (%s) since new\n", cp->c->campaign.report_wheel);
+    fprintf(f.fp, "substep,mileage_km,max_wear_mm\n");
+    for (int k = 0; k < rec->nsub; k++)
+        fprintf(f.fp, "%d,%.6f,%.6f\n", k + 1, rec->sub_km[k], rec->sub_depth[k] * 1e3);
     return commit(&f);
 }
 
@@ -545,6 +560,10 @@ int rw_campaign_write_step(rw_campaign *cp, const rw_step_record *rec)
     RW_CHECK(write_wear_csv(cp, rel));
     snprintf(rel, sizeof rel, "%s/contact_points.csv", dir);
     RW_CHECK(write_hist_csv(cp, rel));
+    if (rec->nsub > 1) {
+        snprintf(rel, sizeof rel, "%s/substeps.csv", dir);
+        RW_CHECK(write_substeps_csv(cp, rec, rel));
+    }
     if (cp->c->damage.rcf)
         RW_CHECK(write_rcf_step(cp, dir));
     if (rec->wheel_step == cp->c->campaign.wheel_steps)

@@ -63,6 +63,11 @@ static const rw_cfg_key campaign_keys[] = {
      .help = "0: the dynamics lands on every sample; > 0: it takes its own steps, and a sample interval in "
              "which they are shorter than this on average (flange impacts) is streamed as sub-intervals of "
              "this length (Florence: 0.01, docs/performance.md)"},
+    {.name = "wear_substeps", .type = RW_CFG_INT, .min = 1, .max = 64 /* RW_MAX_SUBSTEPS */, .def = "1",
+     .offset = offsetof(rw_case_campaign, wear_substeps),
+     .help = "profile updates per dynamics run: a wheel step's wear is removed in this many equal parts, "
+             "the contacts evaluated again on each intermediate profile with the run's kinematics (a pair in "
+             "flange contact re-balanced laterally); 1: one update per run (docs/dynamics.md)"},
     {.name = "report_wheel", .type = RW_CFG_STRING, .def = "leading_left",
      .offset = offsetof(rw_case_campaign, report_wheel),
      .help = "wheel compared with measurements: leading_left, leading_right, or pairN_left/right (N from 1)"},
@@ -242,5 +247,8 @@ void rw_case_print_summary(FILE *out, const rw_case *c)
     fprintf(out, "  campaign: %d rail step(s) of %.2f mm x %d wheel step(s) of %.2f mm, sample every %.2f m\n",
             c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
             c->campaign.wheel_step_depth * 1e3, c->campaign.sample_distance);
+    if (c->campaign.wear_substeps > 1)
+        fprintf(out, "            each wheel step removed in %d parts of %.3f mm (kinematic replay between them)\n",
+                c->campaign.wear_substeps, c->campaign.wheel_step_depth * 1e3 / c->campaign.wear_substeps);
     fprintf(out, "  damage:   FASTSIM %d x %d cells, bins %.2f mm\n", c->damage.nx, c->damage.ny, c->damage.bin * 1e3);
 }

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job end to end on a CI-sized variant of the Florence case (first 600 m of
-# the line, 1 rail step x 2 wheel steps): outputs exist and are consistent, the wheel
-# step depth equals D_step, the reference dimensions move the right way, and an
+# the line, 1 rail step x 2 wheel steps): outputs exist and are consistent, every wear
+# sub-step removes D_step / 8 at its deepest point (and a step without sub-steps D_step),
+# the reference dimensions move the right way, and an
 # interrupted run resumed with --resume reproduces the uninterrupted one.
 set -u
 rw=${RW_RAILWEAR:-./railwear}
@@ -19,16 +20,33 @@ for f in summary.json report.md run.json refdims.csv steps/r01_w02/wear.csv rail
 done
 ls "$tmp/a" | grep -q '\.tmp' && fail "temporary files left behind"
 
-python3 - "$tmp/a/summary.json" <<'PY' || fails=$((fails + 1))
+"$rw" "${short[@]}" --set campaign.wheel_steps=1 --set campaign.wear_substeps=1 --out "$tmp/one" \
+    config/florence_tram.yaml >"$tmp/one.log" 2>&1 || { fail "run one"; cat "$tmp/one.log"; }
+python3 - "$tmp/a" "$tmp/one/summary.json" <<'PY' || fails=$((fails + 1))
 import json, sys
-s = json.load(open(sys.argv[1]))
+s = json.load(open(sys.argv[1] + "/summary.json"))
 st = s["steps"]
 assert len(st) == 2, "two wheel steps expected"
 assert 0 < st[0]["mileage_km"] < st[1]["mileage_km"], "mileage must grow"
-# every step removes exactly D_step = 0.4 mm at the deepest point of the most worn wheel,
-# so the deepest cumulative wear after two steps lies in [0.4, 0.8] mm
-assert abs(st[0]["max_wear_mm"] - 0.4) < 0.02, st[0]["max_wear_mm"]
-assert 0.4 <= st[1]["max_wear_mm"] <= 0.8 + 1e-6, st[1]["max_wear_mm"]
+# one profile update per run: the step removes exactly D_step = 0.4 mm at the deepest
+# point of the most worn wheel
+one = json.load(open(sys.argv[2]))["steps"][0]
+assert abs(one["max_wear_mm"] - 0.4) < 0.02, one["max_wear_mm"]
+# the case's 8 wear sub-steps: each removes 0.05 mm at its own deepest point, so the
+# deepest cumulative wear grows in [0.05, 0.4] mm per step and in [0, 0.05] per sub-step
+assert 0.05 - 1e-6 <= st[0]["max_wear_mm"] <= 0.4 + 0.02, st[0]["max_wear_mm"]
+assert st[0]["max_wear_mm"] <= st[1]["max_wear_mm"] <= 0.8 + 0.02, st[1]["max_wear_mm"]
+prev_km, prev_d = 0.0, 0.0
+for k in (1, 2):
+    rows = [l.split(",") for l in open(f"{sys.argv[1]}/steps/r01_w{k:02d}/substeps.csv") if l[0].isdigit()]
+    assert len(rows) == 8, len(rows)
+    for r in rows:
+        km, dep = float(r[1]), float(r[2])
+        assert km > prev_km and prev_d - 1e-9 <= dep <= prev_d + 0.05 + 0.002, (k, r, prev_km, prev_d)
+        prev_km, prev_d = km, dep
+    assert abs(prev_km - st[k - 1]["mileage_km"]) < 1e-3, (prev_km, st[k - 1]["mileage_km"])
+first = [l.split(",") for l in open(f"{sys.argv[1]}/steps/r01_w01/substeps.csv") if l[0].isdigit()][0]
+assert abs(float(first[2]) - 0.05) < 0.002, first
 w1 = st[1]["wheels"]["leading_left"]
 for k in ("Sh", "Sd", "qR", "Hb", "Lbe", "Qr"):
     assert k in w1
