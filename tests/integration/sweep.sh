@@ -13,8 +13,9 @@ cp "$rw" "$tmp/railwear" && rw=$tmp/railwear
 fails=0
 fail() { echo "FAIL $*"; fails=$((fails + 1)); }
 sweep=tools/slurm/sweep_example.yaml
+# one profile update per run (wear_substeps 1): a step then removes exactly D_step
 short=(--quiet --set dynamics.run_length=300 --set dynamics.y_range=10 --set campaign.wheel_steps=2
-       --set campaign.rail_steps=1 --set output.plots=false)
+       --set campaign.rail_steps=1 --set campaign.wear_substeps=1 --set output.plots=false)
 cfg=config/florence_tram.yaml
 
 # ---- listing and errors
