@@ -38,11 +38,12 @@ campaign:
   sub_sample_distance: 0.01  # m: flange impacts (integrator steps < 1 cm, about a contact-patch
                           # length) streamed at 1 cm instead of one state per 0.5 m; without it the
                           # mileage of a step moves by 15 % when the sampling halves (docs/performance.md)
-  wear_substeps: 8         # each 0.4 mm step comes off in 8 parts of 0.05 mm, the contacts of the run
-                          # evaluated again on every intermediate profile (flange pairs re-balanced
-                          # laterally); with one update per run the first notch at the flange fixes the
-                          # contact for the whole step and the mileage is not converged in D_step
-                          # (docs/dynamics.md, "Wear sub-steps")
+  wear_substeps: 1         # one profile update per dynamics run (004).  8 parts of 0.05 mm make the mileage
+                          # converge in D_step (docs/dynamics.md, "Wear sub-steps": < 0.8 % when it
+                          # halves) and cost 4x a plain step on new rails, but the replays of the
+                          # worn-rail steps (rail steps 3-5, 1 cm sub-samples in every flange impact)
+                          # take minutes each, so the 5 x 5 campaign would run for hours:
+                          # --set campaign.wear_substeps=8 to use them
   report_wheel: leading_left
 
 dynamics:

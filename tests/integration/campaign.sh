@@ -11,7 +11,7 @@ trap 'rm -rf "$tmp"' EXIT
 fails=0
 fail() { echo "FAIL $*"; fails=$((fails + 1)); }
 short=(--quiet --set dynamics.run_length=600 --set campaign.rail_steps=1 --set campaign.wheel_steps=2
-       --set dynamics.y_range=10 --set output.plots=false)
+       --set dynamics.y_range=10 --set output.plots=false --set campaign.wear_substeps=8)
 
 "$rw" "${short[@]}" --out "$tmp/a" config/florence_tram.yaml >"$tmp/a.log" 2>&1 || { fail "run a"; cat "$tmp/a.log"; }
 for f in summary.json report.md run.json refdims.csv steps/r01_w02/wear.csv rail_steps/r01/rail_left.txt \
@@ -32,7 +32,7 @@ assert 0 < st[0]["mileage_km"] < st[1]["mileage_km"], "mileage must grow"
 # point of the most worn wheel
 one = json.load(open(sys.argv[2]))["steps"][0]
 assert abs(one["max_wear_mm"] - 0.4) < 0.02, one["max_wear_mm"]
-# the case's 8 wear sub-steps: each removes 0.05 mm at its own deepest point, so the
+# 8 wear sub-steps: each removes 0.05 mm at its own deepest point, so the
 # deepest cumulative wear grows in [0.05, 0.4] mm per step and in [0, 0.05] per sub-step
 assert 0.05 - 1e-6 <= st[0]["max_wear_mm"] <= 0.4 + 0.02, st[0]["max_wear_mm"]
 assert st[0]["max_wear_mm"] <= st[1]["max_wear_mm"] <= 0.8 + 0.02, st[1]["max_wear_mm"]

@@ -7,7 +7,7 @@
 #    sub-steps) by less than 3 % (the case
 #    streams flange impacts at 1 cm, campaign.sub_sample_distance; with one state per
 #    0.5 m this mileage moved by 15 %, docs/performance.md).
-# and halving D_step (one step of 0.4 mm in 8 wear sub-steps, as the case runs, against
+# and halving D_step (one step of 0.4 mm in 8 wear sub-steps of 0.05 mm, against
 # two steps of 0.2 mm in 4 sub-steps: the same 0.05 mm parts, twice the dynamics runs)
 # changes the mileage at which the deepest cumulative wear of the reported wheel reaches
 # any depth of the first 0.4 mm removed by less than 3 %.  Printed for information: the same with
@@ -19,8 +19,8 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 base=(--quiet --set campaign.rail_steps=1 --set output.plots=false --set output.profiles_csv=false)
 run() { "$rw" "${base[@]}" "$@" config/florence_tram.yaml >"$tmp/log" 2>&1 || { cat "$tmp/log"; exit 1; }; }
-run --out "$tmp/ref" --set campaign.wheel_steps=1
-run --out "$tmp/half_ds" --set campaign.wheel_steps=1 --set campaign.sample_distance=0.25
+run --out "$tmp/ref" --set campaign.wheel_steps=1 --set campaign.wear_substeps=8
+run --out "$tmp/half_ds" --set campaign.wheel_steps=1 --set campaign.sample_distance=0.25 --set campaign.wear_substeps=8
 run --out "$tmp/sub02" --set campaign.wheel_steps=2 --set campaign.wheel_step_depth=0.2 --set campaign.wear_substeps=4
 short=(--set dynamics.run_length=600 --set dynamics.y_range=10 --set dynamics.segments=1 --set campaign.wear_substeps=1)
 run --out "$tmp/d04" "${short[@]}" --set campaign.wheel_steps=1 --set campaign.wheel_step_depth=0.4
