@@ -539,12 +539,8 @@ static void test_replay(void **state)
 {
     (void)state;
     rw_profile *w = NULL, *rail = NULL;
-    if (rw_profile_load(&w, "data/profiles/s1002.txt", RW_PROFILE_WHEEL) < 0 ||
-        rw_profile_load(&rail, "data/profiles/60e1.txt", RW_PROFILE_RAIL) < 0) {
-        rw_profile_free(w);
-        rw_profile_free(rail);
-        skip();
-    }
+    assert_int_equal(rw_profile_load(&w, "data/profiles/s1002.txt", RW_PROFILE_WHEEL), 0);
+    assert_int_equal(rw_profile_load(&rail, "data/profiles/60e1.txt", RW_PROFILE_RAIL), 0);
     rw_wrgeom *g = NULL;
     rw_wrgeom_table *t = NULL;
     assert_int_equal(rw_wrgeom_new(&g, w, w, rail, rail, NULL), 0);

@@ -160,9 +160,9 @@ static int build_geometry(rw_campaign *cp)
     return 0;
 }
 
-/* Build the geometry and the tables anew from the current profiles: a fresh build is
+/* The geometry and the tables built anew from the current profiles: a fresh build is
  * a function of the profiles alone, so a resumed run gets the same tables. */
-static int refresh_geometry(rw_campaign *cp)
+static int rebuild_tables(rw_campaign *cp)
 {
     for (size_t p = 0; p < cp->npairs; p++) {
         rw_wrgeom_table_free(cp->table[p]);
@@ -175,16 +175,47 @@ static int refresh_geometry(rw_campaign *cp)
         rw_error_prefix("after the profile update: ");
         return rc;
     }
-    /* a fresh integrator too: each run starts from the same state whatever ran before */
+    for (size_t p = 0; p < cp->npairs; p++)
+        if (rw_wrgeom_table_fallbacks(cp->table[p]) > 0)
+            rw_log_debug("contact geometry of wheel pair %zu: %zu table node(s) from a neighbour", p + 1,
+                         rw_wrgeom_table_fallbacks(cp->table[p]));
+    return 0;
+}
+
+/* An integrator's contact geometry: the current tables and flange tips. */
+static int attach_geometry(rw_campaign *cp, rw_dynamics *dyn)
+{
+    for (size_t p = 0; p < cp->npairs; p++) {
+        RW_CHECK(rw_dynamics_set_geometry(dyn, p, cp->table[p]));
+        for (int side = 0; side < 2; side++) {
+            rw_dyn_flange_tip tip;
+            int found = rw_dyn_flange_tip_from_profile(&tip, cp->wheel[2 * p + side], pair_radius(cp, p)) == 0;
+            RW_CHECK(rw_dynamics_set_flange_tip(dyn, p, side, found ? &tip : NULL));
+        }
+    }
+    return 0;
+}
+
+/* New tables for a replay on the current profiles (wear sub-steps): the integrators
+ * keep their record and vertical model, only their geometry changes. */
+static int refresh_tables(rw_campaign *cp)
+{
+    RW_CHECK(rebuild_tables(cp));
+    for (int k = 0; k < cp->nseg; k++)
+        RW_CHECK(attach_geometry(cp, cp->seg_dyn[k]));
+    return 0;
+}
+
+/* New tables and fresh integrators on them: each run starts from the same state
+ * whatever ran before. */
+static int refresh_geometry(rw_campaign *cp)
+{
+    RW_CHECK(rebuild_tables(cp));
     for (int k = 0; k < cp->nseg; k++) {
         rw_dynamics_free(cp->seg_dyn[k]);
         cp->seg_dyn[k] = NULL;
     }
     cp->dyn = NULL;
-    for (size_t p = 0; p < cp->npairs; p++)
-        if (rw_wrgeom_table_fallbacks(cp->table[p]) > 0)
-            rw_log_debug("contact geometry of wheel pair %zu: %zu table node(s) from a neighbour", p + 1,
-                         rw_wrgeom_table_fallbacks(cp->table[p]));
     for (int k = 0; k < cp->nseg; k++) {
         rw_dyn_options o = cp->dopt;
         if (cp->nseg > 1) {
@@ -222,14 +253,7 @@ static int refresh_geometry(rw_campaign *cp)
             RW_CHECK(rw_dynamics_set_load_ratio_prepare(dyn, rw_vertical_prepare));
         }
         /* ---- end of the dynamic wheel loads ---- */
-        for (size_t p = 0; p < cp->npairs; p++) {
-            RW_CHECK(rw_dynamics_set_geometry(dyn, p, cp->table[p]));
-            for (int side = 0; side < 2; side++) {
-                rw_dyn_flange_tip tip;
-                if (rw_dyn_flange_tip_from_profile(&tip, cp->wheel[2 * p + side], pair_radius(cp, p)) == 0)
-                    RW_CHECK(rw_dynamics_set_flange_tip(dyn, p, side, &tip));
-            }
-        }
+        RW_CHECK(attach_geometry(cp, dyn));
     }
     cp->dyn = cp->seg_dyn[0];
     return 0;
@@ -409,11 +433,19 @@ static void replay_log(const rw_dyn_replay_stats *st, int segment)
                  "%zu not", segment, st->samples, st->balanced, st->max_shift * 1e3, st->unbalanced);
 }
 
+/* How a pass over the line makes its contact states. */
+typedef struct {
+    int replay;       /* 0: a dynamics run (recorded when the step has wear sub-steps); 1: a replay
+                         of the run's record on the current profiles (rw_dynamics_replay) */
+    double max_shift; /* replay: how far a flange-contact pair may move laterally, m */
+} line_pass;
+
+static const line_pass dynamics_pass = {0, 0.0};
+
 /* Run the segments in parallel, each into its own buffer, then hand every state
- * to `sink` in line order, as one run would.  replay_shift >= 0: replay each segment's
- * kinematic record on the current geometry instead (rw_dynamics_replay, that bound). */
+ * to `sink` in line order, as one run would (or replay each segment's record). */
 static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const rw_contact_sink *sink,
-                        double replay_shift, double *wall_s, double *sim_s)
+                        const line_pass *pass, double *wall_s, double *sim_s)
 {
     int n = cp->nseg, rc = 0;
     seg_run *runs = calloc((size_t)n, sizeof *runs);
@@ -448,8 +480,8 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
         r->k = k;
         r->fraction = fraction;
         rw_contact_sink mine = {seg_push, r};
-        if (replay_shift >= 0)
-            r->rc = rw_dynamics_replay(cp->seg_dyn[k], cp->seg_rec[k], replay_shift, &mine, &r->replay);
+        if (pass->replay)
+            r->rc = rw_dynamics_replay(cp->seg_dyn[k], cp->seg_rec[k], pass->max_shift, &mine, &r->replay);
         else
             r->rc = rw_safety_run(&cp->c->safety, info, cp->seg_dyn[k], &mine, seg_progress, r, &r->safety);
         if (r->rc < 0)
@@ -466,7 +498,7 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
                                                         cp->seg_bounds[k], cp->seg_bounds[k + 1], runs[k].msg);
             break;
         }
-        if (replay_shift >= 0) {
+        if (pass->replay) {
             replay_log(&runs[k].replay, k + 1);
         } else {
             const rw_dyn_stats *ds = rw_dynamics_stats(cp->seg_dyn[k]);
@@ -634,10 +666,8 @@ static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_run_option
 
 /* ---- one wheel step ------------------------------------------------------------------ */
 
-/* The contact states of one pass over the line into the damage sinks: the dynamics
- * run (replay_shift < 0; recorded when the step is cut into wear sub-steps), or a
- * replay of its record on the current profiles (that lateral bound, dynamics.h). */
-static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, double replay_shift)
+/* The contact states of one pass over the line into the damage sinks. */
+static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, const line_pass *pass)
 {
     const rw_case *c = cp->c;
     for (int w = 0; w < cp->nwheels; w++) {
@@ -647,7 +677,7 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, doub
         RW_CHECK(rw_wearacc_begin_case(cp->acc[w], 1.0, cp->line_length));
     }
     cp->nbuf = 0;
-    cp->replaying = replay_shift >= 0;
+    cp->replaying = pass->replay;
     if (cp->iacc && !cp->replaying)
         rw_indices_acc_reset(cp->iacc);
     if (!cp->replaying)
@@ -669,10 +699,10 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, doub
     double seg_wall = 0, seg_sim = 0;
     int rc = 0;
     if (cp->nseg > 1) {
-        rc = run_segments(cp, &safety_info, &sink, replay_shift, &seg_wall, &seg_sim);
+        rc = run_segments(cp, &safety_info, &sink, pass, &seg_wall, &seg_sim);
     } else if (cp->replaying) {
         rw_dyn_replay_stats rs;
-        rc = rw_dynamics_replay(cp->dyn, cp->seg_rec[0], replay_shift, &sink, &rs);
+        rc = rw_dynamics_replay(cp->dyn, cp->seg_rec[0], pass->max_shift, &sink, &rs);
         if (rc == 0)
             replay_log(&rs, 1);
     } else {
@@ -692,11 +722,11 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, doub
     }
     if (rc < 0) {
         if (rc != RW_EINTERRUPT)
-            rw_error_prefix("%s of wheel step %d, rail step %d: ", replay_shift >= 0 ? "replay" : "dynamics",
+            rw_error_prefix("%s of wheel step %d, rail step %d: ", pass->replay ? "replay" : "dynamics",
                             cp->wheel_step + 1, cp->rail_step + 1);
         return rc;
     }
-    if (replay_shift >= 0)
+    if (pass->replay)
         return 0;
     rw_step_indices_init(&rec->indices);
     if (cp->iacc) {
@@ -715,6 +745,17 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, doub
     rec->dyn_wall_s = cp->nseg > 1 ? seg_wall : ds->wall_time;
     rec->dyn_sim_s = cp->nseg > 1 ? seg_sim : ds->sim_time;
     return 0;
+}
+
+/* The bin of a wheel grid's distribution (cumulative wear, crack length) with the
+ * largest value: the first of equal maxima. */
+static size_t deepest_bin(const double *v, size_t n)
+{
+    size_t imax = 0;
+    for (size_t i = 1; i < n; i++)
+        if (v[i] > v[imax])
+            imax = i;
+    return imax;
 }
 
 /* Remove the accumulated wear from the wheels, scaled so that the deepest smoothed
@@ -788,11 +829,8 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
     cp->rail_virtual_weight += km;
     if (rec->nsub < RW_MAX_SUBSTEPS) {
         const double *cum = cp->wheel_wear_cum + (size_t)cp->report_wheel * n;
-        double deepest = 0;
-        for (size_t i = 0; i < n; i++)
-            deepest = cum[i] > deepest ? cum[i] : deepest;
         rec->sub_km[rec->nsub] = cp->mileage_km + rec->km_step;
-        rec->sub_depth[rec->nsub++] = deepest;
+        rec->sub_depth[rec->nsub++] = cum[deepest_bin(cum, n)];
     }
     return 0;
 }
@@ -821,14 +859,15 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
             rw_dynamics_set_record(cp->seg_dyn[k], cp->seg_rec[k]);
         }
     for (int j = 0; j < nsub; j++) {
-        double shift = -1;
+        line_pass pass = dynamics_pass;
         if (j > 0) {
             /* a flange worn by j parts along its normal (>= 29 deg) moves the pair by at
                most j part / sin(29 deg) ~ 2.1 j part: bound 3 j part */
-            RW_CHECK(refresh_geometry(cp));
-            shift = 3.0 * part * j;
+            RW_CHECK(refresh_tables(cp));
+            pass.replay = 1;
+            pass.max_shift = 3.0 * part * j;
         }
-        RW_CHECK(accumulate(cp, rec, ambient, shift));
+        RW_CHECK(accumulate(cp, rec, ambient, &pass));
         RW_CHECK(remove_wear(cp, rec, part));
     }
     return 0;
@@ -904,13 +943,7 @@ static int record_wheels(rw_campaign *cp, rw_step_record *rec)
         rw_refdims_compute(&wr->dims, cp->wheel[w]);
         const double *cum = cp->wheel_wear_cum + (size_t)w * n;
         const double *crack = cp->wheel_crack + (size_t)w * n;
-        size_t imax = 0, cmax = 0;
-        for (size_t i = 0; i < n; i++) {
-            if (cum[i] > cum[imax])
-                imax = i;
-            if (crack[i] > crack[cmax])
-                cmax = i;
-        }
+        size_t imax = deepest_bin(cum, n), cmax = deepest_bin(crack, n);
         wr->max_wear_mm = cum[imax] * 1e3;
         wr->max_wear_s = cp->wgrid.s0 + ((double)imax + 0.5) * cp->wgrid.ds;
         wr->max_crack_mm = crack[cmax] * 1e3;
