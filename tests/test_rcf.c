@@ -48,6 +48,12 @@ static void test_point_functions(void **state)
     rw_rcf_strip_sigma(sig, px, py, 4, 2, 300e6);
     assert_close(sig[0], 200e6, 1e-14, 0);
     assert_close(sig[1], 0.0, 0, 0);
+    /* two bodies at once: k 300 and 380 MPa -> strip 0: 200 and 120 MPa, strip 1: 0 */
+    double sw[2], sr[2];
+    rw_rcf_strip_sigma_pair(sw, sr, px, py, 4, 2, 300e6, 380e6);
+    assert_memory_equal(sw, sig, sizeof sig);
+    assert_close(sr[0], 120e6, 1e-14, 0);
+    assert_close(sr[1], 0.0, 0, 0);
 }
 
 static void test_single_contact_by_hand(void **state)

@@ -125,6 +125,90 @@ static void test_hrtemp_kernel_and_saturation(void **state)
     assert_int_equal(rw_wearlaw_eval_init(&e, &p, 7850.0, 0.0, 20.0), RW_EINPUT);
 }
 
+/* Wheel and rail rates in one pass: by hand for the shared USFD curve (the rail's
+ * density scales the same K_w), and equal to two single-body evaluations bit for bit
+ * on every branch, with different coefficients and with another law on one body. */
+static void test_rates_pair(void **state)
+{
+    (void)state;
+    rw_wearlaw_params pw, pr;
+    rw_wearlaw_params_default(&pw);
+    rw_wearlaw_params_default(&pr);
+    enum { N = 7 };
+    /* I_w = 0.6 (mild), 0 (stick), 25 (plateau), 100 (catastrophic), 10.4 (t1), 77.2 (t2),
+       then a cell with traction but no slip */
+    double pn[N] = {1e9, 1e9, 1e9, 1e9, 1e9, 1e9, 1e9};
+    double px[N] = {3e8, 3e8, 3e8, 1e9, 1.04e8, 7.72e8, 2e8}, py[N] = {0, 0, 4e8, 0, 0, 0, 0};
+    double sx[N] = {0, 0, 0.3, 1.0, 1.0, 1.0, 0}, sy[N] = {0.02, 0, 0.4, 0, 0, 0, 0};
+    double w2[N], r2[N], w1[N], r1[N];
+    for (int variant = 0; variant < 3; variant++) {
+        if (variant == 1)
+            pr.usfd.c3 = 4778.7; /* another curve for the rail: two evaluations */
+        if (variant == 2)
+            pr.law = RW_WEARLAW_USFD_HR_TEMP;
+        rw_wearlaw_eval ew, er;
+        assert_int_equal(rw_wearlaw_eval_init(&ew, &pw, 7850.0, 0.96, 20.0), 0);
+        assert_int_equal(rw_wearlaw_eval_init(&er, &pr, 7800.0, 0.96, 20.0), 0);
+        rw_wearlaw_rates_pair(&ew, &er, N, pn, px, py, sx, sy, 10.0, w2, r2);
+        rw_wearlaw_rates(&ew, N, pn, px, py, sx, sy, 10.0, w1);
+        rw_wearlaw_rates(&er, N, pn, px, py, sx, sy, 10.0, r1);
+        assert_memory_equal(w2, w1, sizeof w1);
+        assert_memory_equal(r2, r1, sizeof r1);
+    }
+    /* the shared curve by hand: cell 3, I_w = 1e9 * 1 / 10 Pa = 100 N/mm^2 -> 61.9 * 100 - 4723
+       = 1467 ug/(m mm^2) -> 1.467 / 7850 (wheel) and 1.467 / 7800 (rail) m/m */
+    rw_wearlaw_params_default(&pr);
+    rw_wearlaw_eval ew, er;
+    assert_int_equal(rw_wearlaw_eval_init(&ew, &pw, 7850.0, 0.96, 20.0), 0);
+    assert_int_equal(rw_wearlaw_eval_init(&er, &pr, 7800.0, 0.96, 20.0), 0);
+    rw_wearlaw_rates_pair(&ew, &er, N, pn, px, py, sx, sy, 10.0, w2, r2);
+    assert_close(w2[3], 1.467 / 7850.0, 1e-12, 0);
+    assert_close(r2[3], 1.467 / 7800.0, 1e-12, 0);
+    assert_close(w2[1], 0.0, 0, 0);
+    assert_close(r2[6], 0.0, 0, 0);
+}
+
+/* The cell loop (two cells per SSE2 step, a scalar remainder) against the scalar
+ * curve rw_wearlaw_usfd_kw cell by cell, bit for bit: 1001 cells (odd: the remainder
+ * runs) over stick, mild, both thresholds, plateau and catastrophic I_w, and a
+ * curve whose catastrophic branch dips below zero (printed c3). */
+static void test_usfd_cells_match_curve(void **state)
+{
+    (void)state;
+    enum { N = 1001 };
+    static double pn[N], px[N], py[N], sx[N], sy[N], out[N];
+    const double V = 8.0, c = 1e-6 / V;
+    for (int i = 0; i < N; i++) {
+        double u = (double)i / (N - 1);
+        pn[i] = 1e9;
+        px[i] = 1e9 * u;
+        py[i] = 3e8 * (1.0 - u);
+        sx[i] = i % 7 == 0 ? 0.0 : 0.9 * u * u; /* every 7th cell sticks */
+        sy[i] = i % 7 == 0 ? 0.0 : 0.1 * u;
+    }
+    px[500] = 10.4e6 * V, py[500] = 0, sx[500] = 1.0, sy[500] = 0; /* I_w = t1 exactly */
+    px[501] = 77.2e6 * V, py[501] = 0, sx[501] = 1.0, sy[501] = 0; /* I_w = t2 exactly */
+    for (int variant = 0; variant < 2; variant++) {
+        rw_wearlaw_params p;
+        rw_wearlaw_params_default(&p);
+        if (variant == 1)
+            p.usfd.c3 = 4778.7;
+        rw_wearlaw_eval e;
+        assert_int_equal(rw_wearlaw_eval_init(&e, &p, 7850.0, 1.0, 20.0), 0);
+        rw_wearlaw_rates(&e, N, pn, px, py, sx, sy, V, out);
+        int branches[4] = {0, 0, 0, 0};
+        for (int i = 0; i < N; i++) {
+            double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
+            double kw = rw_wearlaw_usfd_kw(&p.usfd, iw);
+            double want = iw > 0.0 && kw > 0.0 ? kw * e.rate_scale : 0.0;
+            assert_memory_equal(&out[i], &want, sizeof want);
+            branches[iw <= 0 ? 0 : iw < p.usfd.t1 ? 1 : iw <= p.usfd.t2 ? 2 : 3]++;
+        }
+        for (int b = 0; b < 4; b++)
+            assert_true(branches[b] > 10);
+    }
+}
+
 static void test_archard_by_hand(void **state)
 {
     (void)state;
@@ -192,6 +276,8 @@ int main(void)
         cmocka_unit_test(test_hr_factors_by_hand),
         cmocka_unit_test(test_temperature_factor_by_hand),
         cmocka_unit_test(test_hrtemp_kernel_and_saturation),
+        cmocka_unit_test(test_rates_pair),
+        cmocka_unit_test(test_usfd_cells_match_curve),
         cmocka_unit_test(test_archard_by_hand),
         cmocka_unit_test(test_table_and_schema),
         cmocka_unit_test(test_temperature_schedule),

@@ -49,6 +49,10 @@ double rw_rcf_crack_per_cycle(const rw_rcf_law *law, double sigma_t);
  * px, py of ny*nx cells as in the FASTSIM workspace). */
 void rw_rcf_strip_sigma(double *restrict out, const double *restrict px,
                         const double *restrict py, int nx, int ny, double k);
+/* The same for two bodies at once (wheel with k_w, rail with k_r; out_r may be NULL):
+ * the largest traction of a strip is found once. */
+void rw_rcf_strip_sigma_pair(double *restrict out_w, double *restrict out_r, const double *restrict px,
+                             const double *restrict py, int nx, int ny, double k_w, double k_r);
 
 /* Worn-off rule (eq. 16): net[i] = max(crack[i] - wear[i], 0); net may alias crack. */
 void rw_rcf_wear_off(double *net, const double *crack, const double *restrict wear, size_t n);

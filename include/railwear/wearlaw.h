@@ -139,6 +139,14 @@ void rw_wearlaw_rates(const rw_wearlaw_eval *e, size_t n, const double *restrict
                       const double *restrict sx, const double *restrict sy, double V,
                       double *restrict out);
 
+/* Wheel (ew) and rail (er) rates of the same n cells: with USFD and equal coefficients
+ * on both bodies (one T-gamma curve for the pair) the law is evaluated once per cell;
+ * the results equal two rw_wearlaw_rates calls bit for bit. */
+void rw_wearlaw_rates_pair(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n,
+                           const double *restrict pn, const double *restrict px, const double *restrict py,
+                           const double *restrict sx, const double *restrict sy, double V,
+                           double *restrict out_w, double *restrict out_r);
+
 /* ---- scalar pieces (lab units unless stated), for tests and reports ---------------- */
 
 /* I_w in N/mm^2 from |p_t| (Pa), |s| (m/s), V (m/s). */

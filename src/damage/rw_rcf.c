@@ -24,8 +24,8 @@ double rw_rcf_crack_per_cycle(const rw_rcf_law *law, double sigma_t)
     return 1.0 / (law->alpha * pow(sigma_t / MPA, law->beta));
 }
 
-void rw_rcf_strip_sigma(double *restrict out, const double *restrict px, const double *restrict py,
-                        int nx, int ny, double k)
+void rw_rcf_strip_sigma_pair(double *restrict out_w, double *restrict out_r, const double *restrict px,
+                             const double *restrict py, int nx, int ny, double k_w, double k_r)
 {
     for (int j = 0; j < ny; j++) {
         const double *restrict x = px + (size_t)j * nx, *restrict y = py + (size_t)j * nx;
@@ -35,9 +35,19 @@ void rw_rcf_strip_sigma(double *restrict out, const double *restrict px, const d
             if (t > m)
                 m = t;
         }
-        double si = sqrt(m) - k; /* 004 eq. 7: max over x of SI */
-        out[j] = si > 0.0 ? si : 0.0;
+        double pt = sqrt(m), si = pt - k_w; /* 004 eq. 7: max over x of SI */
+        out_w[j] = si > 0.0 ? si : 0.0;
+        if (out_r) {
+            si = pt - k_r;
+            out_r[j] = si > 0.0 ? si : 0.0;
+        }
     }
+}
+
+void rw_rcf_strip_sigma(double *restrict out, const double *restrict px, const double *restrict py,
+                        int nx, int ny, double k)
+{
+    rw_rcf_strip_sigma_pair(out, NULL, px, py, nx, ny, k, 0.0);
 }
 
 void rw_rcf_wear_off(double *net, const double *crack, const double *restrict wear, size_t n)

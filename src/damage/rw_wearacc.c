@@ -314,13 +314,11 @@ int rw_wearacc_push_grid(rw_wearacc *a, const rw_contact_state *st, const rw_fas
     const double rho_w = st->density > 0.0 ? st->density : a->wm->density;
     RW_CHECK(rw_wearlaw_eval_init(&ew, &a->wm->wear, rho_w, a->hr, T));
     RW_CHECK(rw_wearlaw_eval_init(&er, &a->rm->wear, a->rm->density, a->hr, T));
-    rw_wearlaw_rates(&ew, nc, ws->pn, ws->px, ws->py, ws->sx, ws->sy, st->V, a->rate_w);
-    rw_wearlaw_rates(&er, nc, ws->pn, ws->px, ws->py, ws->sx, ws->sy, st->V, a->rate_r);
+    rw_wearlaw_rates_pair(&ew, &er, nc, ws->pn, ws->px, ws->py, ws->sx, ws->sy, st->V, a->rate_w, a->rate_r);
     const int do_rcf = a->opt.rcf;
-    if (do_rcf) {
-        rw_rcf_strip_sigma(a->sig_w, ws->px, ws->py, nx, ny, a->wm->shear_yield);
-        rw_rcf_strip_sigma(a->sig_r, ws->px, ws->py, nx, ny, a->rm->shear_yield);
-    }
+    if (do_rcf)
+        rw_rcf_strip_sigma_pair(a->sig_w, a->sig_r, ws->px, ws->py, nx, ny, a->wm->shear_yield,
+                                a->rm->shear_yield);
     double *wd = a->wheel_depth + (size_t)st->wheel * a->gw.n;
     double *rd = a->rail_depth + (size_t)st->side * a->gr.n;
     double *wc = do_rcf ? a->wheel_crack + (size_t)st->wheel * a->gw.n : NULL;

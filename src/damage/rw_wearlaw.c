@@ -5,6 +5,9 @@
 #include <math.h>
 #include <stddef.h>
 #include <string.h>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "railwear/error.h"
 
@@ -34,19 +37,54 @@ double rw_wearlaw_usfd_kw(const rw_wearlaw_usfd *p, double iw)
     return p->k3 * iw - p->c3;
 }
 
+/* The USFD rates of n cells for one body (out_r NULL) or for wheel and rail at once:
+ * one law for the pair (002 eq. 19), so I_w and K_w are evaluated once and scaled by
+ * each body's 1e-3 / density.  With SSE2 two cells at a time, the branches of the
+ * curve as lane masks (the same operations in the same order as the scalar loop, so
+ * the results are bit-identical; the scalar loop does the remainder). */
+static void usfd_cells(const rw_wearlaw_usfd *u, size_t n, const double *restrict px, const double *restrict py,
+                       const double *restrict sx, const double *restrict sy, double V, double scale_w,
+                       double *restrict out_w, double scale_r, double *restrict out_r)
+{
+    const double c = IW_PER_PA / V, t1 = u->t1, t2 = u->t2, k1 = u->k1, k2 = u->k2, k3 = u->k3, c3 = u->c3;
+    size_t i = 0;
+#if defined(__SSE2__)
+    const __m128d vc = _mm_set1_pd(c), vt1 = _mm_set1_pd(t1), vt2 = _mm_set1_pd(t2), vk1 = _mm_set1_pd(k1),
+                  vk2 = _mm_set1_pd(k2), vk3 = _mm_set1_pd(k3), vc3 = _mm_set1_pd(c3), zero = _mm_setzero_pd(),
+                  vsw = _mm_set1_pd(scale_w), vsr = _mm_set1_pd(scale_r);
+    for (; i + 2 <= n; i += 2) {
+        __m128d x = _mm_loadu_pd(px + i), y = _mm_loadu_pd(py + i);
+        __m128d a = _mm_loadu_pd(sx + i), b = _mm_loadu_pd(sy + i);
+        __m128d pt = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)));
+        __m128d sl = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(a, a), _mm_mul_pd(b, b)));
+        __m128d iw = _mm_mul_pd(_mm_mul_pd(pt, sl), vc);
+        __m128d mild = _mm_cmplt_pd(iw, vt1), plateau = _mm_cmple_pd(iw, vt2);
+        __m128d steep = _mm_sub_pd(_mm_mul_pd(vk3, iw), vc3);
+        __m128d upper = _mm_or_pd(_mm_and_pd(plateau, vk2), _mm_andnot_pd(plateau, steep));
+        __m128d kw = _mm_or_pd(_mm_and_pd(mild, _mm_mul_pd(vk1, iw)), _mm_andnot_pd(mild, upper));
+        __m128d wears = _mm_and_pd(_mm_cmpgt_pd(iw, zero), _mm_cmpgt_pd(kw, zero));
+        _mm_storeu_pd(out_w + i, _mm_and_pd(wears, _mm_mul_pd(kw, vsw)));
+        if (out_r)
+            _mm_storeu_pd(out_r + i, _mm_and_pd(wears, _mm_mul_pd(kw, vsr)));
+    }
+#endif
+    for (; i < n; i++) {
+        double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
+        double kw = iw < t1 ? k1 * iw : (iw <= t2 ? k2 : k3 * iw - c3);
+        int wears = iw > 0.0 && kw > 0.0;
+        out_w[i] = wears ? kw * scale_w : 0.0;
+        if (out_r)
+            out_r[i] = wears ? kw * scale_r : 0.0;
+    }
+}
+
 static void rates_usfd(const rw_wearlaw_eval *e, size_t n, const double *restrict pn,
                        const double *restrict px, const double *restrict py,
                        const double *restrict sx, const double *restrict sy, double V,
                        double *restrict out)
 {
     (void)pn;
-    const rw_wearlaw_usfd *u = &e->p->usfd;
-    const double c = IW_PER_PA / V, r = e->rate_scale;
-    for (size_t i = 0; i < n; i++) {
-        double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
-        double kw = iw < u->t1 ? u->k1 * iw : (iw <= u->t2 ? u->k2 : u->k3 * iw - u->c3);
-        out[i] = iw > 0.0 && kw > 0.0 ? kw * r : 0.0;
-    }
+    usfd_cells(&e->p->usfd, n, px, py, sx, sy, V, e->rate_scale, out, 0.0, NULL);
 }
 
 /* ---- 000: hardness ratio and temperature --------------------------------------------- */
@@ -186,6 +224,22 @@ void rw_wearlaw_rates(const rw_wearlaw_eval *e, size_t n, const double *restrict
                       double *restrict out)
 {
     law_table[e->law].rates(e, n, pn, px, py, sx, sy, V, out);
+}
+
+void rw_wearlaw_rates_pair(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n,
+                           const double *restrict pn, const double *restrict px, const double *restrict py,
+                           const double *restrict sx, const double *restrict sy, double V,
+                           double *restrict out_w, double *restrict out_r)
+{
+    const rw_wearlaw_usfd *uw = &ew->p->usfd, *ur = &er->p->usfd;
+    if (ew->law == RW_WEARLAW_USFD && er->law == RW_WEARLAW_USFD &&
+        (uw == ur || (uw->k1 == ur->k1 && uw->t1 == ur->t1 && uw->k2 == ur->k2 && uw->t2 == ur->t2 &&
+                      uw->k3 == ur->k3 && uw->c3 == ur->c3))) {
+        usfd_cells(uw, n, px, py, sx, sy, V, ew->rate_scale, out_w, er->rate_scale, out_r);
+        return;
+    }
+    rw_wearlaw_rates(ew, n, pn, px, py, sx, sy, V, out_w);
+    rw_wearlaw_rates(er, n, pn, px, py, sx, sy, V, out_r);
 }
 
 /* ---- schema ------------------------------------------------------------------------- */

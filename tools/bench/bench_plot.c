@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "railwear/canvas.h"
 #include "railwear/error.h"
 #include "railwear/figures.h"
@@ -17,13 +18,6 @@
 #define NPROF 25
 #define NPT 500
 #define MMAX_KM 120000.0
-
-static double now(void)
-{
-    struct timespec t;
-    clock_gettime(CLOCK_MONOTONIC, &t);
-    return t.tv_sec + 1e-9 * t.tv_nsec;
-}
 
 /* Smooth maximum: blends a tread line and a flange (mm). */
 static double smax(double a, double b, double k) { return fmax(a, b) + log1p(exp(-k * fabs(a - b))) / k; }

@@ -14,6 +14,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "railwear/dynamics.h"
 #include "railwear/error.h"
 #include "railwear/line.h"
@@ -22,13 +23,6 @@
 #include "railwear/thermal.h"
 #include "railwear/vehicle.h"
 #include "railwear/wrgeom.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
 
 typedef struct trace {
     rw_thermal *th;

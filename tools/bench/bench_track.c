@@ -10,30 +10,11 @@
 #include <string.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "railwear/error.h"
 #include "railwear/irregularity.h"
 #include "railwear/track.h"
 #include "railwear/track_fe.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static double cpu_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 enum { CHUNK = 128, MAXCHUNK = 100000 };
 static double chunk_us[MAXCHUNK];

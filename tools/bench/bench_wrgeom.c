@@ -8,16 +8,10 @@
 #include <stdlib.h>
 #include <time.h>
 
+#include "bench_clock.h"
 #include "railwear/error.h"
 #include "railwear/profgen.h"
 #include "railwear/wrgeom.h"
-
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return ts.tv_sec + 1e-9 * ts.tv_nsec;
-}
 
 /* Wall time per build, and process CPU time per build (all threads summed). */
 static int time_build(rw_wrgeom_table *t, const rw_wrgeom *g, double min_time, double *per_build,
