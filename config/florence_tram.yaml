@@ -39,7 +39,7 @@ campaign:
                           # length) streamed at 1 cm instead of one state per 0.5 m; without it the
                           # mileage of a step moves by 15 % when the sampling halves (docs/performance.md)
   wear_substeps: 1         # one profile update per dynamics run (004).  8 parts of 0.05 mm make the mileage
-                          # converge in D_step (docs/dynamics.md, "Wear sub-steps": < 0.8 % when it
+                          # converge in D_step (docs/dynamics.md, "Wear sub-steps": <= 2.1 % when it
                           # halves) and cost 4x a plain step on new rails, but the replays of the
                           # worn-rail steps (rail steps 3-5, 1 cm sub-samples in every flange impact)
                           # take minutes each, so the 5 x 5 campaign would run for hours:

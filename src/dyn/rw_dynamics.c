@@ -1373,6 +1373,15 @@ void rw_dynamics_set_record(rw_dynamics *d, rw_dyn_record *r)
     d->record = r;
 }
 
+/* |lateral force - target| of pair k with its body at lateral position yk (infinite
+ * where the contact cannot be evaluated). */
+static double residual_at(rw_dynamics *d, size_t k, const track_ctx *tc, double *y, double yk, double target,
+                          pair_out *po)
+{
+    y[4 * d->pairs[k].body] = yk;
+    return eval_pair(d, k, tc, y, po, NULL) < 0 ? INFINITY : fabs(po->Fy - target);
+}
+
 /* Move pair k's body laterally (y[4 body], by at most max_shift) until the lateral
  * wheel-rail force equals target again; po holds the evaluation at the accepted
  * position.  In flange contact the force is not monotone in y (with the quasi-static
@@ -1393,7 +1402,11 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
     if (fabs(g0) <= tol)
         return 1;
     double xp[2] = {0, 0}, gp[2] = {g0, g0}; /* last probe on the + and - side */
-    double a = 0, ga = g0, b = 0, gb = g0, h = 2e-5, xbest = 0, gbest = g0;
+    /* per side, the first local minimum of |residual| going outwards from the recorded
+       position: where the pair goes when no root is found */
+    double xmin[2] = {0, 0}, gmin[2] = {fabs(g0), fabs(g0)};
+    int past_min[2] = {0, 0};
+    double a = 0, ga = g0, b = 0, gb = g0, h = 2e-5;
     int bracketed = 0;
     for (;;) {
         for (int side = 0; side < 2 && !bracketed; side++) {
@@ -1402,9 +1415,13 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
             if (eval_pair(d, k, tc, y, po, NULL) < 0)
                 continue;
             double g = po->Fy - target;
-            if (fabs(g) < fabs(gbest)) {
-                xbest = x;
-                gbest = g;
+            if (!past_min[side]) {
+                if (fabs(g) < gmin[side]) {
+                    xmin[side] = x;
+                    gmin[side] = fabs(g);
+                } else {
+                    past_min[side] = 1;
+                }
             }
             if (g * gp[side] <= 0) {
                 a = xp[side];
@@ -1442,22 +1459,38 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
     if (!bracketed) {
         /* no sign change: the recorded force is the largest the flank can give (the
            contact at its steepest point); take the position closest to it by a
-           golden-section search of |residual| around the best probe, accepted within
-           2 % of the pair load */
-        double lo = xbest - 2.0 / 3.0 * fabs(xbest) - 2e-5, hi = xbest + 2.0 / 3.0 * fabs(xbest) + 2e-5;
+           golden-section search of |residual| between the neighbour probes of the
+           nearer local minimum (the smaller one of the two sides; the minimum nearest
+           the recorded position, so that the result moves little when the profile or
+           the rounding does), accepted within 2 % of the pair load */
+        int sm = gmin[1] < gmin[0];
+        double xbest = xmin[sm], gbest = gmin[sm];
+        double lo = xbest == 0 ? -2e-5 : fmin(0.5 * xbest, 2 * xbest);
+        double hi = xbest == 0 ? 2e-5 : fmax(0.5 * xbest, 2 * xbest);
         const double gr = 0.5 * (sqrt(5.0) - 1);
+        double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
+        double g1 = residual_at(d, k, tc, y, y0 + x1, target, po);
+        double g2 = residual_at(d, k, tc, y, y0 + x2, target, po);
         for (int it = 0; it < 24 && hi - lo > 1e-7; it++) {
-            double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo), g1, g2;
-            *yb = y0 + x1;
-            g1 = eval_pair(d, k, tc, y, po, NULL) < 0 ? INFINITY : fabs(po->Fy - target);
-            *yb = y0 + x2;
-            g2 = eval_pair(d, k, tc, y, po, NULL) < 0 ? INFINITY : fabs(po->Fy - target);
-            if (g1 < fabs(gbest)) { xbest = x1; gbest = g1; }
-            if (g2 < fabs(gbest)) { xbest = x2; gbest = g2; }
-            if (g1 < g2)
+            /* one new point per iteration: the kept interior point is the other's golden cut */
+            if (g1 < g2) {
                 hi = x2;
-            else
+                x2 = x1;
+                g2 = g1;
+                x1 = hi - gr * (hi - lo);
+                g1 = residual_at(d, k, tc, y, y0 + x1, target, po);
+            } else {
                 lo = x1;
+                x1 = x2;
+                g1 = g2;
+                x2 = lo + gr * (hi - lo);
+                g2 = residual_at(d, k, tc, y, y0 + x2, target, po);
+            }
+            double xn = g1 < g2 ? x1 : x2, gn = fmin(g1, g2);
+            if (gn < fabs(gbest)) {
+                xbest = xn;
+                gbest = gn;
+            }
         }
         if (fabs(gbest) <= 20 * tol && fabs(xbest) <= max_shift) {
             bracketed = 1;
