@@ -1,7 +1,6 @@
 /* Tests for directories, atomic files, the registry and run.json. */
 #include "rw_test_support.h"
 
-#include <dirent.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,21 +19,6 @@ static char *slurp(const char *path)
     fclose(fp);
     buf[n] = '\0';
     return buf;
-}
-
-/* Number of entries in dir other than . and .. */
-static int count_entries(const char *dir)
-{
-    DIR *d = opendir(dir);
-    if (!d)
-        return -1;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
-            n++;
-    closedir(d);
-    return n;
 }
 
 static void test_mkdir_p(void **state)
@@ -70,10 +54,10 @@ static void test_atomic_commit_renames(void **state)
     /* before commit: only the temporary exists, the final name does not */
     assert_false(rw_path_exists(path));
     assert_true(rw_path_exists(f.tmp));
-    assert_int_equal(count_entries(dir), 1);
+    assert_int_equal(rw_test_count_entries(dir), 1);
     assert_int_equal(rw_atomic_commit(&f), 0);
     assert_true(rw_path_exists(path));
-    assert_int_equal(count_entries(dir), 1);
+    assert_int_equal(rw_test_count_entries(dir), 1);
     assert_string_equal(slurp(path), "a,b\n1,2\n");
     rw_atomic_abort(&f); /* after commit: no-op, the file stays */
     assert_true(rw_path_exists(path));
@@ -92,7 +76,7 @@ static void test_atomic_abort_leaves_nothing(void **state)
     fprintf(f.fp, "half a file");
     rw_atomic_abort(&f);
     assert_false(rw_path_exists(path));
-    assert_int_equal(count_entries(dir), 0);
+    assert_int_equal(rw_test_count_entries(dir), 0);
     assert_int_equal(rw_registry_count(), 0);
     /* an existing file is untouched by an aborted rewrite */
     assert_int_equal(rw_atomic_write(path, "old\n", 4), 0);
@@ -100,7 +84,7 @@ static void test_atomic_abort_leaves_nothing(void **state)
     fprintf(f.fp, "new and unfinished");
     rw_atomic_abort(&f);
     assert_string_equal(slurp(path), "old\n");
-    assert_int_equal(count_entries(dir), 1);
+    assert_int_equal(rw_test_count_entries(dir), 1);
     rw_atomic_file z;
     memset(&z, 0, sizeof z);
     rw_atomic_abort(&z);

@@ -40,6 +40,7 @@
 #include "railwear/progress.h"
 #include "railwear/refdims.h"
 #include "railwear/signal.h"
+#include "railwear/spool.h"
 #include "railwear/wearacc.h"
 #include "railwear/wrgeom.h"
 #include "rw_campaign_impl.h"
@@ -382,28 +383,12 @@ typedef struct seg_run {
     rw_campaign *cp;
     int k;
     double *fraction;          /* per segment, shared */
-    rw_contact_state *st;      /* the segment's states, replayed in order afterwards */
-    size_t n, cap;
+    rw_state_spool *states;    /* the segment's states, drained in line order afterwards */
     int rc;
     char msg[600];
     rw_safety_summary safety;  /* this segment's warnings, merged in order afterwards */
     rw_dyn_replay_stats replay; /* of a replay */
 } seg_run;
-
-static int seg_push(void *ctx, const rw_contact_state *st)
-{
-    seg_run *r = ctx;
-    if (r->n == r->cap) {
-        size_t cap = r->cap ? 2 * r->cap : 4096;
-        rw_contact_state *q = realloc(r->st, cap * sizeof *q);
-        if (!q)
-            return RW_ERROR(RW_ENOMEM, "out of memory for the contact states of run segment %d", r->k + 1);
-        r->st = q;
-        r->cap = cap;
-    }
-    r->st[r->n++] = *st;
-    return 0;
-}
 
 static int seg_progress(void *ctx, const rw_dyn_progress *p)
 {
@@ -442,8 +427,9 @@ typedef struct {
 
 static const line_pass dynamics_pass = {0, 0.0};
 
-/* Run the segments in parallel, each into its own buffer, then hand every state
- * to `sink` in line order, as one run would (or replay each segment's record). */
+/* Run the segments in parallel, each into its own spool (spool.h: memory flat in
+ * the line length), then hand every state to `sink` in line order, as one run
+ * would (or replay each segment's record). */
 static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const rw_contact_sink *sink,
                         const line_pass *pass, double *wall_s, double *sim_s)
 {
@@ -454,6 +440,15 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
         free(runs);
         free(fraction);
         return RW_ERROR(RW_ENOMEM, "out of memory");
+    }
+    for (int k = 0; k < n && rc == 0; k++)
+        rc = rw_state_spool_new(&runs[k].states, RW_SPOOL_BLOCK_STATES, NULL);
+    if (rc < 0) {
+        for (int k = 0; k < n; k++)
+            rw_state_spool_free(runs[k].states);
+        free(runs);
+        free(fraction);
+        return rc;
     }
     /* longest expected run first (simulated time), so two threads finish together */
     int order[64];
@@ -479,7 +474,7 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
         r->cp = cp;
         r->k = k;
         r->fraction = fraction;
-        rw_contact_sink mine = {seg_push, r};
+        rw_contact_sink mine = rw_state_spool_sink(r->states);
         if (pass->replay)
             r->rc = rw_dynamics_replay(cp->seg_dyn[k], cp->seg_rec[k], pass->max_shift, &mine, &r->replay);
         else
@@ -507,11 +502,10 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
             rw_log_debug("run segment %d (s = %.0f .. %.0f m): %.1f s simulated in %.1f s", k + 1, cp->seg_bounds[k],
                          cp->seg_bounds[k + 1], ds->sim_time, ds->wall_time);
         }
-        for (size_t i = 0; i < runs[k].n && rc == 0; i++)
-            rc = sink->push(sink->ctx, &runs[k].st[i]);
+        rc = rw_state_spool_drain(runs[k].states, sink);
     }
     for (int k = 0; k < n; k++)
-        free(runs[k].st);
+        rw_state_spool_free(runs[k].states);
     free(runs);
     free(fraction);
     return rc;

@@ -1,6 +1,7 @@
 /* railwear — helpers shared by the cmocka tests. */
 #include "rw_test_support.h"
 
+#include <dirent.h>
 #include <ftw.h>
 #include <math.h>
 #include <stdio.h>
@@ -51,6 +52,21 @@ static int rm_one(const char *path, const struct stat *st, int flag, struct FTW 
 void rw_test_rmtree(const char *dir)
 {
     nftw(dir, rm_one, 16, FTW_DEPTH | FTW_PHYS);
+}
+
+/* Number of entries in dir other than . and .. (-1 when it cannot be read). */
+int rw_test_count_entries(const char *dir)
+{
+    DIR *d = opendir(dir);
+    if (!d)
+        return -1;
+    int n = 0;
+    struct dirent *e;
+    while ((e = readdir(d)))
+        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
+            n++;
+    closedir(d);
+    return n;
 }
 
 const char *rw_test_railwear(void)

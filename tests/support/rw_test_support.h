@@ -18,6 +18,8 @@ const char *rw_test_reference_path(const char *relative);
 /* A fresh temporary directory (removed by rw_test_rmtree). */
 int rw_test_mkdtemp(char *out, size_t out_size);
 void rw_test_rmtree(const char *dir);
+/* Entries of dir other than . and .. (-1 when it cannot be read). */
+int rw_test_count_entries(const char *dir);
 
 /* Path of the railwear executable for CLI tests ($RW_RAILWEAR or ./railwear). */
 const char *rw_test_railwear(void);

@@ -5,7 +5,6 @@ with BENCH_FULL=1, the full Florence 5 x 5 campaign.  Writes a table to stdout a
 scaling plot data to build/bench/campaign.csv."""
 import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
@@ -16,24 +15,25 @@ BASE = ["--quiet", "--set", "output.plots=false", "--set", "campaign.rail_steps=
 
 
 def run(extra, threads=1):
+    """One run; wall and processor time and the peak resident memory of that process
+    alone (os.wait4 gives each child's own rusage)."""
     with tempfile.TemporaryDirectory() as d:
-        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.monotonic()
-        p = subprocess.run([RW, *BASE, *extra, "--threads", str(threads), "--out", d, "config/florence_tram.yaml"],
-                           capture_output=True, text=True)
+        p = subprocess.Popen([RW, *BASE, *extra, "--threads", str(threads), "--out", d, "config/florence_tram.yaml"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        _, status, ru = os.wait4(p.pid, 0)
         wall = time.monotonic() - t0
-        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        p.returncode = os.waitstatus_to_exitcode(status)
         if p.returncode != 0:
             return None
         s = json.load(open(os.path.join(d, "summary.json")))
-        cpu = (after.ru_utime + after.ru_stime) - (before.ru_utime + before.ru_stime)
-        return {"wall": wall, "cpu": cpu, "rss_mb": after.ru_maxrss / 1024.0,
+        return {"wall": wall, "cpu": ru.ru_utime + ru.ru_stime, "rss_mb": ru.ru_maxrss / 1024.0,
                 "km": s["steps"][-1]["mileage_km"] if s["steps"] else float("nan")}
 
 
 def main():
     rows = []
-    print("| case | wall s | cpu s | peak RSS MB (max so far) |")
+    print("| case | wall s | cpu s | peak RSS MB |")
     print("|---|---|---|---|")
 
     def row(name, r):
@@ -44,7 +44,7 @@ def main():
         print(f"| {name} | {r['wall']:.1f} | {r['cpu']:.1f} | {r['rss_mb']:.0f} |")
         sys.stdout.flush()
 
-    for L in (300, 600, 1200, 2400):
+    for L in (300, 600, 1200, 2400, 4800):
         row(f"line {L} m, 1 wheel step", run(["--set", f"dynamics.run_length={L}", "--set", "campaign.wheel_steps=1"]))
     for g in (10, 20, 40):
         row(f"600 m, FASTSIM {g}x{g}", run(["--set", "dynamics.run_length=600", "--set", "campaign.wheel_steps=1",
