@@ -127,7 +127,8 @@ static void test_hrtemp_kernel_and_saturation(void **state)
 
 /* Wheel and rail rates in one pass: by hand for the shared USFD curve (the rail's
  * density scales the same K_w), and equal to two single-body evaluations bit for bit
- * on every branch, with different coefficients and with another law on one body. */
+ * on every branch, with different coefficients and with another law on one body; the
+ * 000 law (wheel and rail forms) and Archard shared where their curve is one. */
 static void test_rates_pair(void **state)
 {
     (void)state;
@@ -141,22 +142,47 @@ static void test_rates_pair(void **state)
     double px[N] = {3e8, 3e8, 3e8, 1e9, 1.04e8, 7.72e8, 2e8}, py[N] = {0, 0, 4e8, 0, 0, 0, 0};
     double sx[N] = {0, 0, 0.3, 1.0, 1.0, 1.0, 0}, sy[N] = {0.02, 0, 0.4, 0, 0, 0, 0};
     double w2[N], r2[N], w1[N], r1[N];
-    for (int variant = 0; variant < 3; variant++) {
+    static const rw_wearlaw_hrtemp hr_rail = RW_WEARLAW_HRTEMP_RAIL_INIT;
+    /* variant: shared curve expected?  0 USFD equal, 1 USFD other c3, 2 USFD / 000 law,
+       3 the 000 law wheel and rail forms (different f(Hr) f(T), one I_sat), 4 the same
+       with another I_sat, 5 Archard with other k and H on the rail */
+    static const int shared[6] = {1, 0, 0, 1, 0, 1};
+    for (int variant = 0; variant < 6; variant++) {
         if (variant == 1)
             pr.usfd.c3 = 4778.7; /* another curve for the rail: two evaluations */
         if (variant == 2)
             pr.law = RW_WEARLAW_USFD_HR_TEMP;
+        if (variant == 3) {
+            pw.law = RW_WEARLAW_USFD_HR_TEMP;
+            pr.hr_temp = hr_rail;
+        }
+        if (variant == 4)
+            pr.hr_temp.i_sat = 30.0;
+        if (variant == 5) {
+            pw.law = pr.law = RW_WEARLAW_ARCHARD;
+            pr.archard.k = 3e-3;
+            pr.archard.hardness = 2 * pw.archard.hardness;
+        }
         rw_wearlaw_eval ew, er;
         assert_int_equal(rw_wearlaw_eval_init(&ew, &pw, 7850.0, 0.96, 20.0), 0);
-        assert_int_equal(rw_wearlaw_eval_init(&er, &pr, 7800.0, 0.96, 20.0), 0);
+        assert_int_equal(rw_wearlaw_eval_init(&er, &pr, 7800.0, 0.96, variant >= 3 ? 45.0 : 20.0), 0);
+        int same = ew.law == er.law && rw_wearlaw_get(ew.law)->same_curve(&ew, &er);
+        assert_int_equal(same, shared[variant]);
+        if (variant == 3)
+            assert_true(fabs(er.kmild * er.rate_scale / (ew.kmild * ew.rate_scale) - 1) > 0.01); /* scales differ */
         rw_wearlaw_rates_pair(&ew, &er, N, pn, px, py, sx, sy, 10.0, w2, r2);
         rw_wearlaw_rates(&ew, N, pn, px, py, sx, sy, 10.0, w1);
         rw_wearlaw_rates(&er, N, pn, px, py, sx, sy, 10.0, r1);
         assert_memory_equal(w2, w1, sizeof w1);
         assert_memory_equal(r2, r1, sizeof r1);
     }
+    /* Archard by hand, cell 3: p_n 1e9 Pa, |s| 1 m/s, V 10 m/s: wheel 1e-3 * 1e9 * 0.1 / 2943e6,
+       rail 3e-3 * 1e9 * 0.1 / 5886e6 m/m */
+    assert_close(w2[3], 1e-3 * 1e8 / 2943e6, 1e-12, 0);
+    assert_close(r2[3], 3e-3 * 1e8 / 5886e6, 1e-12, 0);
     /* the shared curve by hand: cell 3, I_w = 1e9 * 1 / 10 Pa = 100 N/mm^2 -> 61.9 * 100 - 4723
        = 1467 ug/(m mm^2) -> 1.467 / 7850 (wheel) and 1.467 / 7800 (rail) m/m */
+    rw_wearlaw_params_default(&pw);
     rw_wearlaw_params_default(&pr);
     rw_wearlaw_eval ew, er;
     assert_int_equal(rw_wearlaw_eval_init(&ew, &pw, 7850.0, 0.96, 20.0), 0);

@@ -114,9 +114,21 @@ typedef void (*rw_wearlaw_rates_fn)(const rw_wearlaw_eval *e, size_t n,
                                     const double *restrict py, const double *restrict sx,
                                     const double *restrict sy, double V, double *restrict out);
 
+/* Wheel (ew) and rail (er) rates of the same cells in one pass, for two bodies whose
+ * law has one curve (same_curve): what differs is only a per-body scale. */
+typedef void (*rw_wearlaw_pair_fn)(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n,
+                                   const double *restrict pn, const double *restrict px,
+                                   const double *restrict py, const double *restrict sx,
+                                   const double *restrict sy, double V, double *restrict out_w,
+                                   double *restrict out_r);
+
 typedef struct rw_wearlaw_type {
     const char *name;
     rw_wearlaw_rates_fn rates;
+    /* non-zero when wheel and rail evaluations of this law (both bodies using it)
+       share the curve of the cells and differ only in a scale */
+    int (*same_curve)(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er);
+    rw_wearlaw_pair_fn pair;
     const char *help;
 } rw_wearlaw_type;
 
@@ -139,9 +151,11 @@ void rw_wearlaw_rates(const rw_wearlaw_eval *e, size_t n, const double *restrict
                       const double *restrict sx, const double *restrict sy, double V,
                       double *restrict out);
 
-/* Wheel (ew) and rail (er) rates of the same n cells: with USFD and equal coefficients
- * on both bodies (one T-gamma curve for the pair) the law is evaluated once per cell;
- * the results equal two rw_wearlaw_rates calls bit for bit. */
+/* Wheel (ew) and rail (er) rates of the same n cells: where both bodies use the same
+ * law and its same_curve holds (USFD with equal coefficients: one T-gamma curve for
+ * the pair; the 000 law with equal saturation, the bodies' f(Hr) f(T) a scale;
+ * Archard, k/H a scale) the cells are evaluated once; the results equal two
+ * rw_wearlaw_rates calls bit for bit. */
 void rw_wearlaw_rates_pair(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n,
                            const double *restrict pn, const double *restrict px, const double *restrict py,
                            const double *restrict sx, const double *restrict sy, double V,

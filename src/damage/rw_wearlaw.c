@@ -87,6 +87,23 @@ static void rates_usfd(const rw_wearlaw_eval *e, size_t n, const double *restric
     usfd_cells(&e->p->usfd, n, px, py, sx, sy, V, e->rate_scale, out, 0.0, NULL);
 }
 
+/* One T-gamma curve: the six coefficients equal (the same material or two with the
+ * same constants, as R8T on UIC60 900A in 002). */
+static int same_curve_usfd(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er)
+{
+    const rw_wearlaw_usfd *uw = &ew->p->usfd, *ur = &er->p->usfd;
+    return uw == ur || (uw->k1 == ur->k1 && uw->t1 == ur->t1 && uw->k2 == ur->k2 && uw->t2 == ur->t2 &&
+                        uw->k3 == ur->k3 && uw->c3 == ur->c3);
+}
+
+static void pair_usfd(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n, const double *restrict pn,
+                      const double *restrict px, const double *restrict py, const double *restrict sx,
+                      const double *restrict sy, double V, double *restrict out_w, double *restrict out_r)
+{
+    (void)pn;
+    usfd_cells(&ew->p->usfd, n, px, py, sx, sy, V, ew->rate_scale, out_w, er->rate_scale, out_r);
+}
+
 /* ---- 000: hardness ratio and temperature --------------------------------------------- */
 
 double rw_wearlaw_hr_factor(const rw_wearlaw_hrtemp *p, double hr)
@@ -131,6 +148,28 @@ static void rates_hrtemp(const rw_wearlaw_eval *e, size_t n, const double *restr
     }
 }
 
+/* The bodies' f(Hr) f(T) K1_0 are scales of the same min(I_w, I_sat): one curve when
+ * the saturation index is the same. */
+static int same_curve_hrtemp(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er)
+{
+    return ew->p->hr_temp.i_sat == er->p->hr_temp.i_sat;
+}
+
+static void pair_hrtemp(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n, const double *restrict pn,
+                        const double *restrict px, const double *restrict py, const double *restrict sx,
+                        const double *restrict sy, double V, double *restrict out_w, double *restrict out_r)
+{
+    (void)pn;
+    const double c = IW_PER_PA / V, isat = ew->p->hr_temp.i_sat;
+    const double kw = ew->kmild * ew->rate_scale, kr = er->kmild * er->rate_scale;
+    for (size_t i = 0; i < n; i++) {
+        double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
+        double f = iw < isat ? iw : isat;
+        out_w[i] = kw * f;
+        out_r[i] = kr * f;
+    }
+}
+
 /* ---- Archard ------------------------------------------------------------------------ */
 
 double rw_wearlaw_archard_rate(const rw_wearlaw_archard *p, double pn, double slip_abs, double V)
@@ -151,12 +190,36 @@ static void rates_archard(const rw_wearlaw_eval *e, size_t n, const double *rest
         out[i] = c * pn[i] * sqrt(sx[i] * sx[i] + sy[i] * sy[i]);
 }
 
+/* k/H of each body scales the same p_n |s| / V. */
+static int same_curve_archard(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er)
+{
+    (void)ew;
+    (void)er;
+    return 1;
+}
+
+static void pair_archard(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, size_t n, const double *restrict pn,
+                         const double *restrict px, const double *restrict py, const double *restrict sx,
+                         const double *restrict sy, double V, double *restrict out_w, double *restrict out_r)
+{
+    (void)px;
+    (void)py;
+    const double cw = ew->p->archard.k / (ew->p->archard.hardness * V);
+    const double cr = er->p->archard.k / (er->p->archard.hardness * V);
+    for (size_t i = 0; i < n; i++) {
+        double sl = sqrt(sx[i] * sx[i] + sy[i] * sy[i]);
+        out_w[i] = cw * pn[i] * sl;
+        out_r[i] = cr * pn[i] * sl;
+    }
+}
+
 /* ---- table -------------------------------------------------------------------------- */
 
 static const rw_wearlaw_type law_table[RW_WEARLAW_COUNT] = {
-    {"usfd", rates_usfd, "USFD T-gamma K_w(I_w), R8T/UIC60 900A (002 eq. 19)"},
-    {"usfd_hr_temp", rates_hrtemp, "USFD mild slope with f(Hr) f(T), wheel/rail forms (000 §3)"},
-    {"archard", rates_archard, "Archard k p_n |s| / H (003 eq. 5)"},
+    {"usfd", rates_usfd, same_curve_usfd, pair_usfd, "USFD T-gamma K_w(I_w), R8T/UIC60 900A (002 eq. 19)"},
+    {"usfd_hr_temp", rates_hrtemp, same_curve_hrtemp, pair_hrtemp,
+     "USFD mild slope with f(Hr) f(T), wheel/rail forms (000 §3)"},
+    {"archard", rates_archard, same_curve_archard, pair_archard, "Archard k p_n |s| / H (003 eq. 5)"},
 };
 
 const char *const rw_wearlaw_names[RW_WEARLAW_COUNT + 1] = {"usfd", "usfd_hr_temp", "archard", NULL};
@@ -231,11 +294,9 @@ void rw_wearlaw_rates_pair(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er,
                            const double *restrict sx, const double *restrict sy, double V,
                            double *restrict out_w, double *restrict out_r)
 {
-    const rw_wearlaw_usfd *uw = &ew->p->usfd, *ur = &er->p->usfd;
-    if (ew->law == RW_WEARLAW_USFD && er->law == RW_WEARLAW_USFD &&
-        (uw == ur || (uw->k1 == ur->k1 && uw->t1 == ur->t1 && uw->k2 == ur->k2 && uw->t2 == ur->t2 &&
-                      uw->k3 == ur->k3 && uw->c3 == ur->c3))) {
-        usfd_cells(uw, n, px, py, sx, sy, V, ew->rate_scale, out_w, er->rate_scale, out_r);
+    const rw_wearlaw_type *t = &law_table[ew->law];
+    if (ew->law == er->law && t->same_curve(ew, er)) {
+        t->pair(ew, er, n, pn, px, py, sx, sy, V, out_w, out_r);
         return;
     }
     rw_wearlaw_rates(ew, n, pn, px, py, sx, sy, V, out_w);
