@@ -1373,13 +1373,23 @@ void rw_dynamics_set_record(rw_dynamics *d, rw_dyn_record *r)
     d->record = r;
 }
 
-/* |lateral force - target| of pair k with its body at lateral position yk (infinite
- * where the contact cannot be evaluated). */
-static double residual_at(rw_dynamics *d, size_t k, const track_ctx *tc, double *y, double yk, double target,
-                          pair_out *po)
+/* Lateral force minus target of pair k with its body at lateral position yk, into *g
+ * (po: the evaluation there); < 0 where the contact cannot be evaluated. */
+static int force_residual(rw_dynamics *d, size_t k, const track_ctx *tc, double *y, double yk, double target,
+                          pair_out *po, double *g)
 {
     y[4 * d->pairs[k].body] = yk;
-    return eval_pair(d, k, tc, y, po, NULL) < 0 ? INFINITY : fabs(po->Fy - target);
+    int rc = eval_pair(d, k, tc, y, po, NULL);
+    *g = rc < 0 ? NAN : po->Fy - target;
+    return rc;
+}
+
+/* |force_residual|, infinite where the contact cannot be evaluated (for a minimum search). */
+static double abs_residual(rw_dynamics *d, size_t k, const track_ctx *tc, double *y, double yk, double target,
+                           pair_out *po)
+{
+    double g;
+    return force_residual(d, k, tc, y, yk, target, po, &g) < 0 ? INFINITY : fabs(g);
 }
 
 /* Move pair k's body laterally (y[4 body], by at most max_shift) until the lateral
@@ -1397,8 +1407,8 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
     double *yb = y + 4 * d->pairs[k].body, y0 = *yb;
     double tol = 1e-3 * d->pairs[k].load;
     *shift = 0;
-    RW_CHECK(eval_pair(d, k, tc, y, po, NULL));
-    double g0 = po->Fy - target;
+    double g0;
+    RW_CHECK(force_residual(d, k, tc, y, y0, target, po, &g0));
     if (fabs(g0) <= tol)
         return 1;
     double xp[2] = {0, 0}, gp[2] = {g0, g0}; /* last probe on the + and - side */
@@ -1410,11 +1420,9 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
     int bracketed = 0;
     for (;;) {
         for (int side = 0; side < 2 && !bracketed; side++) {
-            double x = side == 0 ? h : -h;
-            *yb = y0 + x;
-            if (eval_pair(d, k, tc, y, po, NULL) < 0)
+            double x = side == 0 ? h : -h, g;
+            if (force_residual(d, k, tc, y, y0 + x, target, po, &g) < 0)
                 continue;
-            double g = po->Fy - target;
             if (!past_min[side]) {
                 if (fabs(g) < gmin[side]) {
                     xmin[side] = x;
@@ -1439,13 +1447,11 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
     }
     if (bracketed) {
         for (int it = 0; it < 60 && fabs(gb) > tol && fabs(b - a) > 1e-6; it++) {
-            double c = b - gb * (b - a) / (gb - ga);
-            *yb = y0 + c;
-            if (eval_pair(d, k, tc, y, po, NULL) < 0) {
+            double c = b - gb * (b - a) / (gb - ga), gc;
+            if (force_residual(d, k, tc, y, y0 + c, target, po, &gc) < 0) {
                 bracketed = 0;
                 break;
             }
-            double gc = po->Fy - target;
             if (gc * gb < 0) {
                 a = b;
                 ga = gb;
@@ -1469,8 +1475,8 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
         double hi = xbest == 0 ? 2e-5 : fmax(0.5 * xbest, 2 * xbest);
         const double gr = 0.5 * (sqrt(5.0) - 1);
         double x1 = hi - gr * (hi - lo), x2 = lo + gr * (hi - lo);
-        double g1 = residual_at(d, k, tc, y, y0 + x1, target, po);
-        double g2 = residual_at(d, k, tc, y, y0 + x2, target, po);
+        double g1 = abs_residual(d, k, tc, y, y0 + x1, target, po);
+        double g2 = abs_residual(d, k, tc, y, y0 + x2, target, po);
         for (int it = 0; it < 24 && hi - lo > 1e-7; it++) {
             /* one new point per iteration: the kept interior point is the other's golden cut */
             if (g1 < g2) {
@@ -1478,13 +1484,13 @@ static int balance_pair(rw_dynamics *d, size_t k, const track_ctx *tc, double *y
                 x2 = x1;
                 g2 = g1;
                 x1 = hi - gr * (hi - lo);
-                g1 = residual_at(d, k, tc, y, y0 + x1, target, po);
+                g1 = abs_residual(d, k, tc, y, y0 + x1, target, po);
             } else {
                 lo = x1;
                 x1 = x2;
                 g1 = g2;
                 x2 = lo + gr * (hi - lo);
-                g2 = residual_at(d, k, tc, y, y0 + x2, target, po);
+                g2 = abs_residual(d, k, tc, y, y0 + x2, target, po);
             }
             double xn = g1 < g2 ? x1 : x2, gn = fmin(g1, g2);
             if (gn < fabs(gbest)) {
