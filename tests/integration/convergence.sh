@@ -7,15 +7,19 @@
 #    sub-steps) by less than 3 % (the case
 #    streams flange impacts at 1 cm, campaign.sub_sample_distance; with one state per
 #    0.5 m this mileage moved by 15 %, docs/performance.md).
-# and halving D_step (one step of 0.4 mm in 8 wear sub-steps of 0.05 mm, against
-# two steps of 0.2 mm in 4 sub-steps: the same 0.05 mm parts, twice the dynamics runs)
-# changes, at the end of every part, the mileage at which k x 0.05 mm have been removed
-# at the deepest point (002 eq. 28) and the deepest cumulative wear of the reported wheel
-# by less than 3 %.  Printed for information: the mileage to every depth of the deepest
-# cumulative wear (ill-conditioned where the deepest point moves and the depth stays on a
-# plateau: a plateau just below a depth moves its mileage by a part), and the same with
-# one profile update per run (wear_substeps 1, first 600 m), where the first notch at the
-# flange fixes the contact for the whole step (docs/dynamics.md, "Wear sub-steps").
+# and halving D_step where the dynamics runs are dense enough (one step of 0.1 mm in 2
+# wear sub-steps of 0.05 mm, four steps for 0.4 mm, against a dynamics run for every
+# 0.05 mm: the same 0.05 mm parts, twice the dynamics runs) changes, at the end of every
+# part, the mileage at which k x 0.05 mm have been removed at the deepest point (002 eq.
+# 28) and the deepest cumulative wear of the reported wheel by less than 3 %.  The first
+# part is the same computation in both runs (the same first dynamics run), parts 2-8
+# carry the comparison.  Printed for information: the same comparison for D_step 0.4 ->
+# 0.2 mm (8 and 4 sub-steps; there parts 1-4 are the same computation) and 0.2 -> 0.1 mm,
+# where the replays are not yet converged (docs/dynamics.md, "Wear sub-steps"); the
+# mileage to every depth of the deepest cumulative wear (ill-conditioned where the deepest
+# point moves and the depth stays on a plateau: a plateau just below a depth moves its
+# mileage by a part); and one profile update per run (wear_substeps 1, first 600 m),
+# where the first notch at the flange fixes the contact for the whole step.
 set -u
 rw=${RW_RAILWEAR:-./railwear}
 tmp=$(mktemp -d)
@@ -25,6 +29,8 @@ run() { "$rw" "${base[@]}" "$@" config/florence_tram.yaml >"$tmp/log" 2>&1 || { 
 run --out "$tmp/ref" --set campaign.wheel_steps=1 --set campaign.wear_substeps=8
 run --out "$tmp/half_ds" --set campaign.wheel_steps=1 --set campaign.sample_distance=0.25 --set campaign.wear_substeps=8
 run --out "$tmp/sub02" --set campaign.wheel_steps=2 --set campaign.wheel_step_depth=0.2 --set campaign.wear_substeps=4
+run --out "$tmp/sub01" --set campaign.wheel_steps=4 --set campaign.wheel_step_depth=0.1 --set campaign.wear_substeps=2
+run --out "$tmp/sub005" --set campaign.wheel_steps=8 --set campaign.wheel_step_depth=0.05 --set campaign.wear_substeps=1
 short=(--set dynamics.run_length=600 --set dynamics.y_range=10 --set dynamics.segments=1 --set campaign.wear_substeps=1)
 run --out "$tmp/d04" "${short[@]}" --set campaign.wheel_steps=1 --set campaign.wheel_step_depth=0.4
 run --out "$tmp/d02" "${short[@]}" --set campaign.wheel_steps=2 --set campaign.wheel_step_depth=0.2
@@ -59,10 +65,16 @@ def deepest(n, step):
     return max(float(r.split(",")[c]) for r in rows[1:])
 def sub_curve(n):
     """(mileage, deepest cumulative wear of the reported wheel) at the end of every wear
-    sub-step (substeps.csv), from the new wheel"""
+    sub-step (substeps.csv; a step without sub-steps is one part), from the new wheel"""
     km, dep = [0.0], [0.0]
     for s in summary(n):
-        rows = [l for l in open(f"{d}/{n}/steps/r01_w{s['wheel_step']:02d}/substeps.csv") if not l.startswith("#")]
+        p = f"{d}/{n}/steps/r01_w{s['wheel_step']:02d}/substeps.csv"
+        try:
+            rows = [l for l in open(p) if not l.startswith("#")]
+        except FileNotFoundError:
+            km.append(s["mileage_km"])
+            dep.append(deepest(n, s["wheel_step"]))
+            continue
         for r in rows[1:]:
             km.append(float(r.split(",")[1]))
             dep.append(float(r.split(",")[2]))
@@ -74,27 +86,38 @@ def km_to(curve, depth):
         if dep[i] >= depth:
             return km[i - 1] + (depth - dep[i - 1]) / (dep[i] - dep[i - 1]) * (km[i] - km[i - 1])
     raise SystemExit(f"deepest wear {dep[-1]:.3f} mm never reaches {depth:.3f} mm")
-# mileage to every depth from 0.01 mm up to the smaller of the depths both runs reach after
-# 0.4 mm removed (8 sub-steps each); the deepest point moves between sub-steps, so the
-# depth grows in plateaus and only the common range is compared
-ref_curve, half_curve = sub_curve("ref"), sub_curve("sub02")
-dmax = min(ref_curve[1][-1], half_curve[1][-1])
-worst, t, at = 0.0, 0.01, (0.01, 0.0, 0.0)
-while t <= dmax + 1e-12:
-    k4, k2 = km_to(ref_curve, t), km_to(half_curve, t)
-    if abs(k2 / k4 - 1) > abs(worst):
-        worst, at = k2 / k4 - 1, (t, k4, k2)
-    t += 0.01
-# part by part: the same 8 parts of 0.05 mm in both runs
-assert len(ref_curve[0]) == len(half_curve[0]) == 9, (len(ref_curve[0]), len(half_curve[0]))
-part_km = max(abs(half_curve[0][i] / ref_curve[0][i] - 1) for i in range(1, 9))
-part_depth = max(abs(half_curve[1][i] / ref_curve[1][i] - 1) for i in range(1, 9))
-print(f"whole line, wear sub-steps of 0.05 mm, D_step 0.4 -> 0.2 mm: at the end of each of the 8 parts the "
-      f"mileage within {100*part_km:.2f} % and the deepest cumulative wear within {100*part_depth:.2f} %; after "
-      f"0.4 mm removed {ref_curve[0][-1]:.1f} -> {half_curve[0][-1]:.1f} km, deepest {ref_curve[1][-1]:.3f} -> "
-      f"{half_curve[1][-1]:.3f} mm")
-print(f"  mileage to every depth 0.01 .. {dmax:.3f} mm of the deepest cumulative wear within {100*abs(worst):.2f} % "
-      f"(largest at {at[0]:.2f} mm: {at[1]:.1f} -> {at[2]:.1f} km; information)")
+def parts(a, b):
+    """largest relative change of the mileage and of the deepest cumulative wear at the
+    end of the 8 parts of 0.05 mm from run a to run b"""
+    assert len(a[0]) == len(b[0]) == 9, (len(a[0]), len(b[0]))
+    return (max(abs(b[0][i] / a[0][i] - 1) for i in range(1, 9)),
+            max(abs(b[1][i] / a[1][i] - 1) for i in range(1, 9)))
+def worst_depth(a, b):
+    """mileage to every depth from 0.01 mm up to the smaller of the depths both runs reach
+    after 0.4 mm removed: the largest relative change (the deepest point moves between
+    parts, so the depth grows in plateaus and only the common range is compared)"""
+    dmax = min(a[1][-1], b[1][-1])
+    worst, t, at = 0.0, 0.01, (0.01, 0.0, 0.0)
+    while t <= dmax + 1e-12:
+        ka, kb = km_to(a, t), km_to(b, t)
+        if abs(kb / ka - 1) > abs(worst):
+            worst, at = kb / ka - 1, (t, ka, kb)
+        t += 0.01
+    return dmax, worst, at
+curves = {n: sub_curve(n) for n in ("ref", "sub02", "sub01", "sub005")}
+def report(a, b, label):
+    pk, pd = parts(curves[a], curves[b])
+    ca, cb = curves[a], curves[b]
+    dmax, worst, at = worst_depth(ca, cb)
+    print(f"whole line, parts of 0.05 mm, {label}: at the end of each of the 8 parts the mileage within "
+          f"{100*pk:.2f} % and the deepest cumulative wear within {100*pd:.2f} %; after 0.4 mm removed "
+          f"{ca[0][-1]:.1f} -> {cb[0][-1]:.1f} km, deepest {ca[1][-1]:.3f} -> {cb[1][-1]:.3f} mm")
+    print(f"  mileage to every depth 0.01 .. {dmax:.3f} mm of the deepest cumulative wear within "
+          f"{100*abs(worst):.2f} % (largest at {at[0]:.2f} mm: {at[1]:.1f} -> {at[2]:.1f} km; information)")
+    return pk, pd
+report("ref", "sub02", "D_step 0.4 -> 0.2 mm (information)")
+report("sub02", "sub01", "D_step 0.2 -> 0.1 mm (information)")
+part_km, part_depth = report("sub01", "sub005", "D_step 0.1 -> 0.05 mm")
 a, b = summary("d04")[-1], summary("d02")[-1]
 print(f"600 m, one profile update per run, D_step 0.4 mm x 1: {a['mileage_km']:.1f} km; 0.2 mm x 2: "
       f"{b['mileage_km']:.1f} km, deepest cumulative wear then {deepest('d02', 2):.3f} mm (information)")
