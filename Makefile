@@ -21,6 +21,7 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 TEST_SUPPORT := $(BUILD)/tests/support/rw_test_support.o
 BENCH_SRC := $(sort $(wildcard tools/bench/bench_*.c))
 BENCH_BIN := $(BENCH_SRC:tools/bench/%.c=$(BUILD)/bench/%)
+SCALING_PLOT := $(BUILD)/bench/scaling_plot
 
 .PHONY: all test asan asan-test debug bench docs data run clean valgrind-test validate
 all: railwear
@@ -66,8 +67,8 @@ valgrind-test: $(TEST_BIN)
 debug:
 	$(MAKE) BUILD=build-debug OPT="-O0 -g3" build-debug/railwear
 
-bench: railwear $(BENCH_BIN)
-	@tools/bench/run.sh $(BENCH_BIN)
+bench: railwear $(BENCH_BIN) $(SCALING_PLOT)
+	@RW_SCALING_PLOT=$(SCALING_PLOT) tools/bench/run.sh $(BENCH_BIN)
 
 docs: railwear
 	./railwear --help-config --markdown > docs/config.md.tmp && mv docs/config.md.tmp docs/config.md

@@ -2,7 +2,7 @@
 """Campaign benchmarks: wall time and peak memory of the main job against line length,
 FASTSIM grid, number of wheel steps and thread count (CI-sized Florence variants), and,
 with BENCH_FULL=1, the full Florence 5 x 5 campaign.  Writes a table to stdout and the
-scaling plot data to build/bench/campaign.csv."""
+scaling data to build/bench/campaign.csv (drawn by tools/bench/scaling_plot.c)."""
 import json
 import os
 import subprocess
@@ -11,6 +11,7 @@ import tempfile
 import time
 
 RW = os.environ.get("RW_RAILWEAR", "./railwear")
+PAIRS = int(os.environ.get("BENCH_PAIRS", "5"))
 BASE = ["--quiet", "--set", "output.plots=false", "--set", "campaign.rail_steps=1"]
 
 
@@ -36,34 +37,48 @@ def main():
     print("| case | wall s | cpu s | peak RSS MB |")
     print("|---|---|---|---|")
 
-    def row(name, r):
+    def row(name, r, series, x):
         if r is None:
             print(f"| {name} | failed | | |")
             return
-        rows.append((name, r))
+        rows.append((series, x, r))
         print(f"| {name} | {r['wall']:.1f} | {r['cpu']:.1f} | {r['rss_mb']:.0f} |")
         sys.stdout.flush()
 
     for L in (300, 600, 1200, 2400, 4800):
-        row(f"line {L} m, 1 wheel step", run(["--set", f"dynamics.run_length={L}", "--set", "campaign.wheel_steps=1"]))
+        row(f"line {L} m, 1 wheel step", run(["--set", f"dynamics.run_length={L}", "--set", "campaign.wheel_steps=1"]),
+            0, L / 1000.0)
     for g in (10, 20, 40):
         row(f"600 m, FASTSIM {g}x{g}", run(["--set", "dynamics.run_length=600", "--set", "campaign.wheel_steps=1",
-                                            "--set", f"damage.nx={g}", "--set", f"damage.ny={g}"]))
+                                            "--set", f"damage.nx={g}", "--set", f"damage.ny={g}"]), 1, g * g)
     for w in (1, 2, 4):
-        row(f"600 m, {w} wheel steps", run(["--set", "dynamics.run_length=600", "--set", f"campaign.wheel_steps={w}"]))
-    # thread scaling on the whole line (the case's dynamics.segments runs share the threads)
-    t1 = run(["--set", "campaign.wheel_steps=1"], threads=1)
-    t2 = run(["--set", "campaign.wheel_steps=1"], threads=2)
-    row("whole line, 1 wheel step, 1 thread", t1)
-    row("whole line, 1 wheel step, 2 threads", t2)
-    if t1 and t2:
-        print(f"\nspeed-up on 2 threads: {t1['wall'] / t2['wall']:.2f} (identical results: {t1['km'] == t2['km']})")
+        row(f"600 m, {w} wheel steps", run(["--set", "dynamics.run_length=600", "--set", f"campaign.wheel_steps={w}"]),
+            2, w)
+    # thread scaling on the whole line (the case's dynamics.segments runs share the threads).
+    # One-thread wall times on the shared 2-core machine vary by up to 30 % from run to run,
+    # so the runs alternate (1, 2, 1, 2, ...) and the speed-up is the median of the pairs.
+    pairs = []
+    for i in range(PAIRS):
+        t1 = run(["--set", "campaign.wheel_steps=1"], threads=1)
+        t2 = run(["--set", "campaign.wheel_steps=1"], threads=2)
+        row(f"whole line, 1 wheel step, 1 thread (pair {i + 1})", t1, 3, 1)
+        row(f"whole line, 1 wheel step, 2 threads (pair {i + 1})", t2, 3, 2)
+        if t1 and t2:
+            pairs.append((t1["wall"] / t2["wall"], t1["km"] == t2["km"]))
+    if pairs:
+        ratios = sorted(r for r, _ in pairs)
+        m = len(ratios)
+        median = ratios[m // 2] if m % 2 else 0.5 * (ratios[m // 2 - 1] + ratios[m // 2])
+        print(f"\nspeed-up on 2 threads: median {median:.2f} of {m} alternating pairs (range {ratios[0]:.2f} .. "
+              f"{ratios[-1]:.2f}; identical results: {all(same for _, same in pairs)})")
     if os.environ.get("BENCH_FULL"):
-        row("Florence 5 x 5, 2 threads", run(["--set", "campaign.rail_steps=5"], threads=2))
+        row("Florence 5 x 5, 2 threads", run(["--set", "campaign.rail_steps=5"], threads=2), 4, 2)
     with open("build/bench/campaign.csv", "w") as f:
-        f.write("case,wall_s,cpu_s,rss_mb\n")
-        for name, r in rows:
-            f.write(f"{name},{r['wall']:.3f},{r['cpu']:.3f},{r['rss_mb']:.1f}\n")
+        # series: 0 line length (x km), 1 FASTSIM grid (x cells), 2 wheel steps, 3 threads,
+        # 4 the full campaign; read by tools/bench/scaling_plot.c
+        f.write("series,x,wall_s,cpu_s,rss_mb\n")
+        for series, x, r in rows:
+            f.write(f"{series},{x},{r['wall']:.3f},{r['cpu']:.3f},{r['rss_mb']:.1f}\n")
 
 
 if __name__ == "__main__":

@@ -16,4 +16,5 @@ for b in "$@"; do
     esac
 done
 run python3 tools/bench/campaign.py
+[ -n "${RW_SCALING_PLOT:-}" ] && run "$RW_SCALING_PLOT" build/bench/campaign.csv build/bench/scaling.png
 echo "bench: results in $out"
