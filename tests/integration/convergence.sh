@@ -13,11 +13,12 @@
 # part, the mileage at which k x 0.05 mm have been removed at the deepest point (002 eq.
 # 28) and the deepest cumulative wear of the reported wheel by less than 3 %.  The first
 # part is the same computation in both runs (the same first dynamics run), parts 2-8
-# carry the comparison.  Printed for information: the same comparison for D_step 0.4 ->
+# carry the comparison; and there the mileage to every depth 0.01, 0.02, ... mm of the
+# deepest cumulative wear by less than 3 %.  Printed for information: the same comparison for D_step 0.4 ->
 # 0.2 mm (8 and 4 sub-steps; there parts 1-4 are the same computation) and 0.2 -> 0.1 mm,
-# where the replays are not yet converged (docs/dynamics.md, "Wear sub-steps"); the
-# mileage to every depth of the deepest cumulative wear (ill-conditioned where the deepest
-# point moves and the depth stays on a plateau: a plateau just below a depth moves its
+# where the replays are not yet converged (docs/dynamics.md, "Wear sub-steps"), with
+# their mileage to every depth (ill-conditioned while unconverged: where the deepest
+# point moves the depth stays on a plateau, and a plateau just below a depth moves its
 # mileage by a part); and one profile update per run (wear_substeps 1, first 600 m),
 # where the first notch at the flange fixes the contact for the whole step.
 set -u
@@ -113,11 +114,11 @@ def report(a, b, label):
           f"{100*pk:.2f} % and the deepest cumulative wear within {100*pd:.2f} %; after 0.4 mm removed "
           f"{ca[0][-1]:.1f} -> {cb[0][-1]:.1f} km, deepest {ca[1][-1]:.3f} -> {cb[1][-1]:.3f} mm")
     print(f"  mileage to every depth 0.01 .. {dmax:.3f} mm of the deepest cumulative wear within "
-          f"{100*abs(worst):.2f} % (largest at {at[0]:.2f} mm: {at[1]:.1f} -> {at[2]:.1f} km; information)")
-    return pk, pd
+          f"{100*abs(worst):.2f} % (largest at {at[0]:.2f} mm: {at[1]:.1f} -> {at[2]:.1f} km)")
+    return pk, pd, abs(worst)
 report("ref", "sub02", "D_step 0.4 -> 0.2 mm (information)")
 report("sub02", "sub01", "D_step 0.2 -> 0.1 mm (information)")
-part_km, part_depth = report("sub01", "sub005", "D_step 0.1 -> 0.05 mm")
+part_km, part_depth, depth_km = report("sub01", "sub005", "D_step 0.1 -> 0.05 mm")
 a, b = summary("d04")[-1], summary("d02")[-1]
 print(f"600 m, one profile update per run, D_step 0.4 mm x 1: {a['mileage_km']:.1f} km; 0.2 mm x 2: "
       f"{b['mileage_km']:.1f} km, deepest cumulative wear then {deepest('d02', 2):.3f} mm (information)")
@@ -126,4 +127,5 @@ ek = abs(kh / kr - 1)
 assert ek < 0.03, ek
 assert part_km < 0.03, part_km
 assert part_depth < 0.03, part_depth
+assert depth_km < 0.03, depth_km
 PY
