@@ -135,17 +135,29 @@ double rw_wearlaw_hrtemp_kw(const rw_wearlaw_hrtemp *p, double hr, double t, dou
     return k * (iw < p->i_sat ? iw : p->i_sat); /* 000 eqs. 2–3; §4: severe = mild at i_sat */
 }
 
+/* The 000 rates of n cells, k_w min(I_w, I_sat) with k_w = f(Hr) f(T) K1_0 / density,
+ * for one body (out_r NULL) or for wheel and rail at once (their own k, one I_sat). */
+static void hrtemp_cells(double isat, size_t n, const double *restrict px, const double *restrict py,
+                         const double *restrict sx, const double *restrict sy, double V, double k_w,
+                         double *restrict out_w, double k_r, double *restrict out_r)
+{
+    const double c = IW_PER_PA / V;
+    for (size_t i = 0; i < n; i++) {
+        double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
+        double f = iw < isat ? iw : isat;
+        out_w[i] = k_w * f;
+        if (out_r)
+            out_r[i] = k_r * f;
+    }
+}
+
 static void rates_hrtemp(const rw_wearlaw_eval *e, size_t n, const double *restrict pn,
                          const double *restrict px, const double *restrict py,
                          const double *restrict sx, const double *restrict sy, double V,
                          double *restrict out)
 {
     (void)pn;
-    const double c = IW_PER_PA / V, kr = e->kmild * e->rate_scale, isat = e->p->hr_temp.i_sat;
-    for (size_t i = 0; i < n; i++) {
-        double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
-        out[i] = kr * (iw < isat ? iw : isat);
-    }
+    hrtemp_cells(e->p->hr_temp.i_sat, n, px, py, sx, sy, V, e->kmild * e->rate_scale, out, 0.0, NULL);
 }
 
 /* The bodies' f(Hr) f(T) K1_0 are scales of the same min(I_w, I_sat): one curve when
@@ -160,14 +172,8 @@ static void pair_hrtemp(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, si
                         const double *restrict sy, double V, double *restrict out_w, double *restrict out_r)
 {
     (void)pn;
-    const double c = IW_PER_PA / V, isat = ew->p->hr_temp.i_sat;
-    const double kw = ew->kmild * ew->rate_scale, kr = er->kmild * er->rate_scale;
-    for (size_t i = 0; i < n; i++) {
-        double iw = sqrt(px[i] * px[i] + py[i] * py[i]) * sqrt(sx[i] * sx[i] + sy[i] * sy[i]) * c;
-        double f = iw < isat ? iw : isat;
-        out_w[i] = kw * f;
-        out_r[i] = kr * f;
-    }
+    hrtemp_cells(ew->p->hr_temp.i_sat, n, px, py, sx, sy, V, ew->kmild * ew->rate_scale, out_w,
+                 er->kmild * er->rate_scale, out_r);
 }
 
 /* ---- Archard ------------------------------------------------------------------------ */
@@ -178,6 +184,25 @@ double rw_wearlaw_archard_rate(const rw_wearlaw_archard *p, double pn, double sl
     return p->k * pn * slip_abs / (p->hardness * V);
 }
 
+/* The Archard rates of n cells, (k/H) p_n |s| / V, for one body (out_r NULL) or for
+ * wheel and rail at once (their own k/H). */
+static void archard_cells(size_t n, const double *restrict pn, const double *restrict sx,
+                          const double *restrict sy, double c_w, double *restrict out_w, double c_r,
+                          double *restrict out_r)
+{
+    for (size_t i = 0; i < n; i++) {
+        double sl = sqrt(sx[i] * sx[i] + sy[i] * sy[i]);
+        out_w[i] = c_w * pn[i] * sl;
+        if (out_r)
+            out_r[i] = c_r * pn[i] * sl;
+    }
+}
+
+static double archard_scale(const rw_wearlaw_eval *e, double V)
+{
+    return e->p->archard.k / (e->p->archard.hardness * V);
+}
+
 static void rates_archard(const rw_wearlaw_eval *e, size_t n, const double *restrict pn,
                           const double *restrict px, const double *restrict py,
                           const double *restrict sx, const double *restrict sy, double V,
@@ -185,9 +210,7 @@ static void rates_archard(const rw_wearlaw_eval *e, size_t n, const double *rest
 {
     (void)px;
     (void)py;
-    const double c = e->p->archard.k / (e->p->archard.hardness * V);
-    for (size_t i = 0; i < n; i++)
-        out[i] = c * pn[i] * sqrt(sx[i] * sx[i] + sy[i] * sy[i]);
+    archard_cells(n, pn, sx, sy, archard_scale(e, V), out, 0.0, NULL);
 }
 
 /* k/H of each body scales the same p_n |s| / V. */
@@ -204,13 +227,7 @@ static void pair_archard(const rw_wearlaw_eval *ew, const rw_wearlaw_eval *er, s
 {
     (void)px;
     (void)py;
-    const double cw = ew->p->archard.k / (ew->p->archard.hardness * V);
-    const double cr = er->p->archard.k / (er->p->archard.hardness * V);
-    for (size_t i = 0; i < n; i++) {
-        double sl = sqrt(sx[i] * sx[i] + sy[i] * sy[i]);
-        out_w[i] = cw * pn[i] * sl;
-        out_r[i] = cr * pn[i] * sl;
-    }
+    archard_cells(n, pn, sx, sy, archard_scale(ew, V), out_w, archard_scale(er, V), out_r);
 }
 
 /* ---- table -------------------------------------------------------------------------- */
