@@ -49,6 +49,62 @@ static rw_profile *manufactured(void)
     return p;
 }
 
+/* Wheel (mm) of two straight pieces: a flank of `deg` degrees for y in [-15, 0], a flat
+ * tread for y in [0, 40]; the zone at a point depends only on the slope there. */
+static rw_profile *two_slopes(double deg)
+{
+    static double y[600], z[600];
+    size_t n = 0;
+    double t = tan(deg * M_PI / 180.0);
+    for (double q = -15.0; q <= 40.0 + 1e-9; q += 0.1) {
+        y[n] = q * MM;
+        z[n++] = (q < 0 ? t * q : 0.0) * MM;
+    }
+    rw_profile *p = NULL;
+    assert_int_equal(rw_profile_new_from_points(&p, y, z, n, RW_PROFILE_WHEEL, 0.0), 0);
+    return p;
+}
+
+static int zone_at(const rw_profile *p, double vertex_y, double y_mm)
+{
+    double s;
+    assert_int_equal(rw_profile_arc_at_y(p, y_mm * MM, &s), 0);
+    return rw_refdims_wheel_zone(p, vertex_y, s);
+}
+
+/* The zones by their definition: steeper than 45 degrees flange, 10..45 degrees on the
+ * flange side flange root, within 3 mm of the vertex flange tip, tread elsewhere. */
+static void test_zones_by_slope(void **state)
+{
+    (void)state;
+    rw_profile *steep = two_slopes(60.0), *root = two_slopes(20.0), *flat = two_slopes(5.0);
+    assert_int_equal(zone_at(steep, NAN, -8.0), RW_REFDIMS_ZONE_FLANGE);
+    assert_int_equal(zone_at(steep, NAN, 20.0), RW_REFDIMS_ZONE_TREAD);
+    assert_int_equal(zone_at(root, NAN, -8.0), RW_REFDIMS_ZONE_FLANGE_ROOT);
+    assert_int_equal(zone_at(flat, NAN, -8.0), RW_REFDIMS_ZONE_TREAD);
+    /* the tip goes by the lateral distance to the vertex only: 2.5 mm in, 3.5 mm out */
+    assert_int_equal(zone_at(flat, -10.5 * MM, -8.0), RW_REFDIMS_ZONE_FLANGE_TIP);
+    assert_int_equal(zone_at(steep, -4.5 * MM, -8.0), RW_REFDIMS_ZONE_FLANGE);
+    rw_profile_free(steep);
+    rw_profile_free(root);
+    rw_profile_free(flat);
+    /* the manufactured wheel: the vertex of its R5 tip, 41 degrees on the arc 3.3 mm
+     * from the vertex (flange side), the flat tread */
+    rw_profile *p = manufactured();
+    rw_refdims d;
+    assert_int_equal(rw_refdims_compute(&d, p), 0);
+    assert_int_equal(zone_at(p, d.vertex_y, -55.0), RW_REFDIMS_ZONE_FLANGE_TIP);
+    assert_int_equal(zone_at(p, d.vertex_y, -51.7), RW_REFDIMS_ZONE_FLANGE_ROOT);
+    assert_int_equal(zone_at(p, d.vertex_y, 20.0), RW_REFDIMS_ZONE_TREAD);
+    rw_profile_free(p);
+    assert_string_equal(rw_refdims_zone_name(RW_REFDIMS_ZONE_TREAD), "tread");
+    assert_string_equal(rw_refdims_zone_name(RW_REFDIMS_ZONE_FLANGE_ROOT), "flange_root");
+    assert_string_equal(rw_refdims_zone_name(RW_REFDIMS_ZONE_FLANGE), "flange");
+    assert_string_equal(rw_refdims_zone_name(RW_REFDIMS_ZONE_FLANGE_TIP), "flange_tip");
+    assert_string_equal(rw_refdims_zone_name(-1), "none");
+    assert_string_equal(rw_refdims_zone_name(RW_REFDIMS_NZONES), "none");
+}
+
 static void test_manufactured_by_hand(void **state)
 {
     (void)state;
@@ -238,6 +294,7 @@ int main(void)
     rw_error_init_gsl();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_manufactured_by_hand),
+        cmocka_unit_test(test_zones_by_slope),
         cmocka_unit_test(test_not_applicable),
         cmocka_unit_test(test_s1002_nominal),
         cmocka_unit_test(test_sirio_table5),

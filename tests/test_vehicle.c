@@ -21,6 +21,23 @@ static rw_vehicle *load(const char *path)
     return v;
 }
 
+/* Wheel names of the outputs (docs/outputs): the leading pair, then pairN from 2. */
+static void test_wheel_names(void **state)
+{
+    (void)state;
+    static const char *const want[] = {"leading_left", "leading_right", "pair2_left", "pair2_right",
+                                       "pair3_left", "pair12_right"};
+    static const int wheel[] = {0, 1, 2, 3, 4, 23};
+    char nm[32];
+    for (int k = 0; k < 6; k++) {
+        rw_vehicle_wheel_name(nm, sizeof nm, wheel[k]);
+        assert_string_equal(nm, want[k]);
+        assert_int_equal(rw_vehicle_wheel_index(want[k], 24), wheel[k]);
+    }
+    assert_int_equal(rw_vehicle_wheel_index("pair3_left", 4), -1); /* a two-pair vehicle */
+    assert_int_equal(rw_vehicle_wheel_index("leading", 4), -1);
+}
+
 static void test_sirio(void **state)
 {
     (void)state;
@@ -238,6 +255,7 @@ static void test_turned(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_wheel_names),
         cmocka_unit_test(test_sirio),
         cmocka_unit_test(test_erri_and_others),
         cmocka_unit_test(test_bad_element),

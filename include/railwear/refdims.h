@@ -39,4 +39,22 @@ int rw_refdims_compute(rw_refdims *out, const rw_profile *p);
 /* Same with an explicit inner-face distance (m, from y = 0), overriding the metadata. */
 int rw_refdims_compute_at(rw_refdims *out, const rw_profile *p, double inner_face);
 
+/* Zones of a wheel profile, as the campaign's outputs number them. */
+enum {
+    RW_REFDIMS_ZONE_TREAD = 0,
+    RW_REFDIMS_ZONE_FLANGE_ROOT = 1,
+    RW_REFDIMS_ZONE_FLANGE = 2,
+    RW_REFDIMS_ZONE_FLANGE_TIP = 3,
+    RW_REFDIMS_NZONES = 4
+};
+
+/* "tread", "flange_root", "flange", "flange_tip"; "none" for any other value. */
+const char *rw_refdims_zone_name(int zone);
+
+/* Zone of the wheel profile point at arc length s, given the flange vertex y
+ * (rw_refdims.vertex_y, NaN: none): flange tip within 3 mm (lateral) of the vertex,
+ * flange where the surface is steeper than 45 degrees, flange root between 10 and
+ * 45 degrees on the flange side of the tape circle (y < 0), tread elsewhere. */
+int rw_refdims_wheel_zone(const rw_profile *wheel, double vertex_y, double s);
+
 #endif

@@ -128,6 +128,12 @@ int rw_vehicle_new_turned(rw_vehicle **out, const rw_vehicle *v);
 /* Index of a body by name, or -1. */
 int rw_vehicle_body_index(const rw_vehicle *v, const char *name);
 
+/* Name of wheel `wheel` (2 * pair + side, pairs from the front, side 0 left) in the
+ * outputs: "leading_left", "leading_right", then "pair2_left", ... */
+void rw_vehicle_wheel_name(char *out, size_t n, int wheel);
+/* Index of the wheel named `name` among nwheels (rw_vehicle_wheel_name), or -1. */
+int rw_vehicle_wheel_index(const char *name, int nwheels);
+
 /* Running resistance of the whole train at speed V, N. */
 double rw_vehicle_resistance(const rw_vehicle *v, double V);
 

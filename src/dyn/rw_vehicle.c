@@ -2,6 +2,7 @@
 #include "railwear/vehicle.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -160,6 +161,27 @@ int rw_vehicle_body_index(const rw_vehicle *v, const char *name)
     for (size_t i = 0; i < v->p.nbodies; i++)
         if (v->p.bodies[i].name && strcmp(v->p.bodies[i].name, name) == 0)
             return (int)i;
+    return -1;
+}
+
+void rw_vehicle_wheel_name(char *out, size_t n, int wheel)
+{
+    int pair = wheel / 2;
+    const char *side = (wheel % 2) ? "right" : "left";
+    if (pair == 0)
+        snprintf(out, n, "leading_%s", side);
+    else
+        snprintf(out, n, "pair%d_%s", pair + 1, side);
+}
+
+int rw_vehicle_wheel_index(const char *name, int nwheels)
+{
+    char buf[64];
+    for (int w = 0; w < nwheels; w++) {
+        rw_vehicle_wheel_name(buf, sizeof buf, w);
+        if (strcmp(buf, name) == 0)
+            return w;
+    }
     return -1;
 }
 

@@ -132,3 +132,23 @@ int rw_refdims_compute(rw_refdims *out, const rw_profile *p)
 {
     return rw_refdims_compute_at(out, p, rw_profile_inner_face(p));
 }
+
+const char *rw_refdims_zone_name(int zone)
+{
+    static const char *const names[] = {"tread", "flange_root", "flange", "flange_tip"};
+    return (zone >= 0 && zone < RW_REFDIMS_NZONES) ? names[zone] : "none";
+}
+
+int rw_refdims_wheel_zone(const rw_profile *wheel, double vertex_y, double s)
+{
+    double y, z, ny, nz;
+    rw_profile_eval(wheel, s, &y, &z, &ny, &nz, NULL);
+    if (isfinite(vertex_y) && fabs(y - vertex_y) <= 3e-3)
+        return RW_REFDIMS_ZONE_FLANGE_TIP;
+    double slope = atan2(fabs(ny), fabs(nz));
+    if (slope > M_PI / 4)
+        return RW_REFDIMS_ZONE_FLANGE;
+    if (slope > 10.0 * M_PI / 180.0 && y < 0)
+        return RW_REFDIMS_ZONE_FLANGE_ROOT;
+    return RW_REFDIMS_ZONE_TREAD;
+}

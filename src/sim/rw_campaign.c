@@ -47,52 +47,6 @@
 
 #define PATH_MAX_LEN 4096
 
-/* ---- names and zones --------------------------------------------------------------- */
-
-void rw_campaign_wheel_name(char *out, size_t n, int wheel)
-{
-    int pair = wheel / 2;
-    const char *side = (wheel % 2) ? "right" : "left";
-    if (pair == 0)
-        snprintf(out, n, "leading_%s", side);
-    else
-        snprintf(out, n, "pair%d_%s", pair + 1, side);
-}
-
-int rw_campaign_wheel_index(const char *name, int nwheels)
-{
-    char buf[64];
-    for (int w = 0; w < nwheels; w++) {
-        rw_campaign_wheel_name(buf, sizeof buf, w);
-        if (strcmp(buf, name) == 0)
-            return w;
-    }
-    return -1;
-}
-
-const char *rw_campaign_zone_name(int zone)
-{
-    static const char *const names[] = {"tread", "flange_root", "flange", "flange_tip"};
-    return (zone >= 0 && zone < 4) ? names[zone] : "none";
-}
-
-/* Zone of a wheel profile point at arc length s: flange tip within 3 mm (lateral)
- * of the flange vertex, flange where the surface is steeper than 45 degrees, flange
- * root between 10 and 45 degrees on the flange side of the tape circle, tread elsewhere. */
-int rw_campaign_wheel_zone(const rw_profile *wheel, double vertex_y, double s)
-{
-    double y, z, ny, nz;
-    rw_profile_eval(wheel, s, &y, &z, &ny, &nz, NULL);
-    if (isfinite(vertex_y) && fabs(y - vertex_y) <= 3e-3)
-        return RW_ZONE_FLANGE_TIP;
-    double slope = atan2(fabs(ny), fabs(nz));
-    if (slope > M_PI / 4)
-        return RW_ZONE_FLANGE;
-    if (slope > 10.0 * M_PI / 180.0 && y < 0)
-        return RW_ZONE_FLANGE_ROOT;
-    return RW_ZONE_TREAD;
-}
-
 /* ---- set-up -------------------------------------------------------------------------- */
 
 /* Rebuild a profile from its own knots (interpolating spline).  Every profile the
@@ -677,7 +631,7 @@ static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_run_option
         RW_CHECK(rw_profile_copy(&cp->rail[s], cp->rail_new));
     rw_refdims_compute(&cp->refdims_new, cp->wheel_new);
 
-    cp->report_wheel = rw_campaign_wheel_index(c->campaign.report_wheel, cp->nwheels);
+    cp->report_wheel = rw_vehicle_wheel_index(c->campaign.report_wheel, cp->nwheels);
     if (cp->report_wheel < 0)
         return RW_ERROR(RW_EINPUT, "campaign.report_wheel: '%s' is not a wheel of this vehicle "
                         "(leading_left, leading_right, pair2_left, ... up to pair%zu_right)",
@@ -956,7 +910,7 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
         rc = rw_update_profile(&next, cp->wheel[w], &cp->wgrid, depth, &c->update);
         if (rc < 0) {
             char nm[32];
-            rw_campaign_wheel_name(nm, sizeof nm, w);
+            rw_vehicle_wheel_name(nm, sizeof nm, w);
             rw_error_prefix("profile update of wheel %s, wheel step %d, rail step %d: ", nm, cp->wheel_step + 1,
                             cp->rail_step + 1);
             return rc;
@@ -1102,9 +1056,9 @@ static int record_wheels(rw_campaign *cp, rw_step_record *rec)
         wr->max_crack_mm = crack[cmax] * 1e3;
         double sc = cp->wgrid.s0 + ((double)cmax + 0.5) * cp->wgrid.ds;
         wr->crack_zone = wr->max_crack_mm > 0
-                             ? rw_campaign_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y, sc)
+                             ? rw_refdims_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y, sc)
                              : -1;
-        wr->wear_zone = rw_campaign_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y, wr->max_wear_s);
+        wr->wear_zone = rw_refdims_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y, wr->max_wear_s);
         if (wr->max_wear_mm > rec->max_wear_mm)
             rec->max_wear_mm = wr->max_wear_mm;
     }

@@ -13,10 +13,9 @@
 #include "railwear/refdims.h"
 #include "railwear/safety.h"
 #include "railwear/thermal.h"
+#include "railwear/vehicle.h"
 #include "railwear/wearacc.h"
 #include "railwear/wrgeom.h"
-
-enum { RW_ZONE_TREAD = 0, RW_ZONE_FLANGE_ROOT = 1, RW_ZONE_FLANGE = 2, RW_ZONE_FLANGE_TIP = 3 };
 
 /* Contact-point histogram over the wheel lateral coordinate, per wheel. */
 #define RW_HIST_Y0 (-0.080)
@@ -131,11 +130,7 @@ typedef struct rw_campaign {
     double wall_s;
 } rw_campaign;
 
-void rw_campaign_wheel_name(char *out, size_t n, int wheel);
 int rw_campaign_canonical_profile(rw_profile **p);
-int rw_campaign_wheel_index(const char *name, int nwheels);
-const char *rw_campaign_zone_name(int zone);
-int rw_campaign_wheel_zone(const rw_profile *wheel, double vertex_y, double s);
 
 /* rw_campaign_io.c */
 int rw_campaign_write_initial(rw_campaign *cp);

@@ -92,11 +92,12 @@ static int write_wear_csv(rw_campaign *cp, const char *rel)
     size_t n = cp->wgrid.n;
     fprintf(f.fp, "# cumulative wear depth and net crack depth (mm) per wheel since the new wheel,\n"
                   "# over the arc length s of the NEW wheel profile (from the flange back); y, z: new profile\n");
+    /* the zones of rw_refdims_wheel_zone; the header text is part of the file format */
     fprintf(f.fp, "# zone: 0 tread, 1 flange root, 2 flange, 3 flange tip (rw_campaign_wheel_zone)\n");
     fprintf(f.fp, "s_mm,y_mm,z_mm,zone");
     char nm[32];
     for (int w = 0; w < cp->nwheels; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         fprintf(f.fp, ",wear_%s_mm,crack_%s_mm", nm, nm);
     }
     fprintf(f.fp, "\n");
@@ -105,7 +106,7 @@ static int write_wear_csv(rw_campaign *cp, const char *rel)
         double y, z;
         rw_profile_eval(cp->wheel_new, s, &y, &z, NULL, NULL, NULL);
         fprintf(f.fp, "%.4f,%.4f,%.4f,%d", s * 1e3, y * 1e3, z * 1e3,
-                rw_campaign_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y, s));
+                rw_refdims_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y, s));
         for (int w = 0; w < cp->nwheels; w++)
             fprintf(f.fp, ",%.6g,%.6g", cp->wheel_wear_cum[(size_t)w * n + i] * 1e3,
                     cp->wheel_crack[(size_t)w * n + i] * 1e3);
@@ -123,7 +124,7 @@ static int write_hist_csv(rw_campaign *cp, const char *rel)
     fprintf(f.fp, "y_wheel_mm");
     char nm[32];
     for (int w = 0; w < cp->nwheels; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         fprintf(f.fp, ",%s", nm);
     }
     fprintf(f.fp, "\n");
@@ -156,8 +157,6 @@ static int write_substeps_csv(rw_campaign *cp, const rw_step_record *rec, const 
  * contacts of the step just run until the next step starts, so these files need nothing
  * from the checkpoint; summary.json and report.md read them back (rcf_load), so a resumed
  * run reports every step as the uninterrupted one. */
-
-#define RCF_NZONES (RW_ZONE_FLANGE_TIP + 1) /* tread, flange root, flange, flange tip */
 
 static int rcf_columns(rw_campaign *cp, rw_rcf_dist **out)
 {
@@ -211,7 +210,7 @@ static int write_rcf_indices(rw_campaign *cp, const char *rel, const rw_rcf_dist
     int nw = cp->nwheels, ncol = nw + 2;
     size_t n = cp->wgrid.n;
     /* region weight per zone of the wheel profile (classified on the new profile, as wear.csv) */
-    double *zr = calloc((size_t)nw * RCF_NZONES * RW_SHAKEDOWN_NREGIONS, sizeof(double));
+    double *zr = calloc((size_t)nw * RW_REFDIMS_NZONES * RW_SHAKEDOWN_NREGIONS, sizeof(double));
     int *zone = malloc(n * sizeof(int));
     if (!zr || !zone) {
         free(zr);
@@ -219,14 +218,14 @@ static int write_rcf_indices(rw_campaign *cp, const char *rel, const rw_rcf_dist
         return RW_ERROR(RW_ENOMEM, "out of memory");
     }
     for (size_t i = 0; i < n; i++)
-        zone[i] = rw_campaign_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y,
+        zone[i] = rw_refdims_wheel_zone(cp->wheel_new, cp->refdims_new.vertex_y,
                                          cp->wgrid.s0 + ((double)i + 0.5) * cp->wgrid.ds);
     for (int w = 0; w < nw; w++) {
         const double *rp = rw_wearacc_wheel_region_profile(cp->acc[w], w);
         for (int r = 0; rp && r < RW_SHAKEDOWN_NREGIONS; r++)
             for (size_t i = 0; i < n; i++)
-                if (zone[i] >= 0 && zone[i] < RCF_NZONES)
-                    zr[((size_t)w * RCF_NZONES + (size_t)zone[i]) * RW_SHAKEDOWN_NREGIONS + (size_t)r] +=
+                if (zone[i] >= 0 && zone[i] < RW_REFDIMS_NZONES)
+                    zr[((size_t)w * RW_REFDIMS_NZONES + (size_t)zone[i]) * RW_SHAKEDOWN_NREGIONS + (size_t)r] +=
                         rp[(size_t)r * n + i];
     }
     free(zone);
@@ -254,7 +253,7 @@ static int write_rcf_indices(rw_campaign *cp, const char *rel, const rw_rcf_dist
     fprintf(o, "quantity,bin,lo,hi");
     char nm[32];
     for (int w = 0; w < nw; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         fprintf(o, ",%s", nm);
     }
     fprintf(o, ",rail_left,rail_right\n");
@@ -281,11 +280,11 @@ static int write_rcf_indices(rw_campaign *cp, const char *rel, const rw_rcf_dist
         for (int k = 0; k < ncol; k++)
             rcf_share(o, d[k].region[r], d[k].weight);
     }
-    for (int z = 0; z < RCF_NZONES; z++)
+    for (int z = 0; z < RW_REFDIMS_NZONES; z++)
         for (int r = 0; r < RW_SHAKEDOWN_NREGIONS; r++) {
-            fprintf(o, "\nregion_%s,%s,,", rw_campaign_zone_name(z), rw_shakedown_region_names[r]);
+            fprintf(o, "\nregion_%s,%s,,", rw_refdims_zone_name(z), rw_shakedown_region_names[r]);
             for (int w = 0; w < nw; w++)
-                rcf_share(o, zr[((size_t)w * RCF_NZONES + (size_t)z) * RW_SHAKEDOWN_NREGIONS + (size_t)r],
+                rcf_share(o, zr[((size_t)w * RW_REFDIMS_NZONES + (size_t)z) * RW_SHAKEDOWN_NREGIONS + (size_t)r],
                           d[w].weight);
             fprintf(o, ",,");
         }
@@ -322,7 +321,7 @@ static int write_shakedown_map(rw_campaign *cp, const char *rel, const rw_rcf_di
     fprintf(o, "mu_eff_lo,p0_k_lo");
     char nm[32];
     for (int w = 0; w < nw; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         fprintf(o, ",%s", nm);
     }
     fprintf(o, ",rail_left,rail_right\n");
@@ -419,7 +418,7 @@ static int rcf_load_step(const rw_campaign *cp, const rw_step_record *rec, rcf_v
             char nm[32];
             for (int k = 0; k < ncol; k++) {
                 if (k < cp->nwheels)
-                    rw_campaign_wheel_name(nm, sizeof nm, k);
+                    rw_vehicle_wheel_name(nm, sizeof nm, k);
                 else
                     snprintf(nm, sizeof nm, "rail_%s", k == cp->nwheels ? "left" : "right");
                 col[k] = -1;
@@ -516,7 +515,7 @@ static int write_refdims_csv(rw_campaign *cp)
     char nm[32];
     /* the new wheel first */
     for (int w = 0; w < cp->nwheels; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         const rw_refdims *d = &cp->refdims_new;
         fprintf(f.fp, "1,0,0,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,0,0\n", nm, mm_or_nan(d->Sh), mm_or_nan(d->Sd),
                 mm_or_nan(d->qR), mm_or_nan(d->Hb), mm_or_nan(d->Lbe), mm_or_nan(d->Qr));
@@ -524,7 +523,7 @@ static int write_refdims_csv(rw_campaign *cp)
     for (size_t k = 0; k < cp->nsteps; k++) {
         const rw_step_record *r = &cp->steps[k];
         for (int w = 0; w < r->nwheels; w++) {
-            rw_campaign_wheel_name(nm, sizeof nm, w);
+            rw_vehicle_wheel_name(nm, sizeof nm, w);
             const rw_refdims *d = &r->wheels[w].dims;
             fprintf(f.fp, "%d,%d,%.3f,%s,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.5f,%.5f\n", r->rail_step, r->wheel_step,
                     r->mileage_km, nm, mm_or_nan(d->Sh), mm_or_nan(d->Sd), mm_or_nan(d->qR), mm_or_nan(d->Hb),
@@ -557,7 +556,7 @@ int rw_campaign_write_step(rw_campaign *cp, const rw_step_record *rec)
     RW_CHECK(mkdir_rel(cp, dir));
     if (cp->c->output.profiles_csv) {
         for (int w = 0; w < cp->nwheels; w++) {
-            rw_campaign_wheel_name(nm, sizeof nm, w);
+            rw_vehicle_wheel_name(nm, sizeof nm, w);
             snprintf(rel, sizeof rel, "%s/wheel_%s.txt", dir, nm);
             RW_CHECK(write_profile_rel(cp, cp->wheel[w], rel));
         }
@@ -704,15 +703,15 @@ static int write_summary(rw_campaign *cp, measured *m, const rcf_values *rv)
         rw_json_begin_object(&j);
         for (int w = 0; w < r->nwheels; w++) {
             const rw_wheel_record *wr = &r->wheels[w];
-            rw_campaign_wheel_name(nm, sizeof nm, w);
+            rw_vehicle_wheel_name(nm, sizeof nm, w);
             rw_json_key(&j, nm);
             rw_json_begin_object(&j);
             json_dims(&j, &wr->dims);
             rw_json_kv_number(&j, "max_wear_mm", wr->max_wear_mm);
-            rw_json_kv_string(&j, "wear_zone", rw_campaign_zone_name(wr->wear_zone));
+            rw_json_kv_string(&j, "wear_zone", rw_refdims_zone_name(wr->wear_zone));
             rw_json_kv_number(&j, "max_crack_mm", wr->max_crack_mm);
             if (wr->crack_zone >= 0)
-                rw_json_kv_string(&j, "crack_zone", rw_campaign_zone_name(wr->crack_zone));
+                rw_json_kv_string(&j, "crack_zone", rw_refdims_zone_name(wr->crack_zone));
             else
                 rw_json_kv_string(&j, "crack_zone", NULL);
             if (rv)
@@ -833,8 +832,8 @@ static int write_report(rw_campaign *cp, measured *m, const rcf_values *rv)
         fprintf(o, "| %d | %d | %.0f | %.2f | %.2f | %.2f | %.2f | %.2f | %.2f | %.3f | %s | %.3f | %s |\n",
                 r->rail_step, r->wheel_step, r->mileage_km, mm_or_nan(w->dims.Sh), mm_or_nan(w->dims.Sd),
                 mm_or_nan(w->dims.qR), mm_or_nan(w->dims.Hb), mm_or_nan(w->dims.Lbe), mm_or_nan(w->dims.Qr),
-                w->max_wear_mm, rw_campaign_zone_name(w->wear_zone), w->max_crack_mm,
-                w->crack_zone >= 0 ? rw_campaign_zone_name(w->crack_zone) : "");
+                w->max_wear_mm, rw_refdims_zone_name(w->wear_zone), w->max_crack_mm,
+                w->crack_zone >= 0 ? rw_refdims_zone_name(w->crack_zone) : "");
     }
     if (rv) {
         fprintf(o, "\n## RCF risk indices, wheel %s\n\nShare of the running in surface ratchetting "
@@ -1039,7 +1038,7 @@ int rw_campaign_checkpoint_save(rw_campaign *cp, int next_rail, int next_wheel)
     write_doubles(o, "rail_virtual", cp->rail_virtual, 2 * cp->rgrid.n);
     write_doubles(o, "rail_wear", cp->rail_wear_cum, 2 * cp->rgrid.n);
     for (int w = 0; w < cp->nwheels; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         write_profile_exact(o, nm, cp->wheel[w]);
     }
     write_profile_exact(o, "rail_left", cp->rail[0]);
@@ -1143,7 +1142,7 @@ int rw_campaign_checkpoint_load(rw_campaign *cp, int *next_rail, int *next_wheel
     RW_TRY(read_doubles(fp, "rail_wear", cp->rail_wear_cum, 2 * cp->rgrid.n, path));
     char nm[32];
     for (int w = 0; w < cp->nwheels; w++) {
-        rw_campaign_wheel_name(nm, sizeof nm, w);
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
         RW_TRY(read_profile_exact(fp, nm, &cp->wheel[w], path));
     }
     RW_TRY(read_profile_exact(fp, "rail_left", &cp->rail[0], path));

@@ -236,7 +236,7 @@ int rw_campaign_plots(rw_campaign *cp)
     int rc = 0;
     curves prof = {0}, wear = {0}, crack = {0};
     double *surf = NULL;
-    rw_campaign_wheel_name(wname, sizeof wname, cp->report_wheel);
+    rw_vehicle_wheel_name(wname, sizeof wname, cp->report_wheel);
     RW_TRY(rw_path_join(path, PL_PATH, cp->out_dir, "plots"));
     RW_TRY(rw_mkdir_p(path));
     double t0 = rw_wall_time();

@@ -9,7 +9,7 @@
 #include "railwear/error.h"
 #include "railwear/indices.h"
 #include "railwear/log.h"
-#include "rw_campaign_impl.h"
+#include "railwear/vehicle.h"
 
 /* ---- schema ------------------------------------------------------------------------ */
 
@@ -287,7 +287,7 @@ int rw_safety_new(rw_safety **out, const rw_safety_params *p, const rw_safety_ru
             r->flange_angle = rw_safety_flange_angle(info->wheels[w]);
         if (p->enabled && p->derailment.action != RW_SAFETY_OFF && rw_log_enabled(RW_LOG_DEBUG)) {
             char nm[32];
-            rw_campaign_wheel_name(nm, sizeof nm, w);
+            rw_vehicle_wheel_name(nm, sizeof nm, w);
             rw_log_debug("safety: wheel %s, flange angle of the Nadal limit %.1f deg", nm,
                          r->flange_angle * 180.0 / M_PI);
         }
@@ -685,7 +685,7 @@ static void where_text(char *out, size_t n, const rw_safety_event *e, int span)
 void rw_safety_event_message(char *out, size_t n, const rw_safety_event *e)
 {
     char nm[32], where[256];
-    rw_campaign_wheel_name(nm, sizeof nm, e->wheel);
+    rw_vehicle_wheel_name(nm, sizeof nm, e->wheel);
     switch (e->check) {
     case RW_SAFETY_DERAILMENT: {
         where_text(where, sizeof where, e, 1);
