@@ -183,7 +183,9 @@ static int run_main_job(rw_run_options *opt)
     rw_log_info("railwear %s: case '%s' -> %s/", RW_VERSION, c.name ? c.name : opt->config_path, out_dir);
     rw_run_info info = {.version = RW_VERSION, .config_path = opt->config_path,
                         .config_hash = rw_cfg_hash(&rw_case_schema, &c), .start_time = rw_wall_time()};
-    rc = rw_campaign_run(&c, opt, out_dir);
+    rw_campaign_options co = RW_CAMPAIGN_OPTIONS_INIT;
+    co.resume = opt->resume;
+    rc = rw_campaign_run(&c, &co, out_dir);
     info.end_time = rw_wall_time();
     info.status = rc == 0 ? "ok" : rc == RW_EINTERRUPT ? "interrupted" : "failed";
     char saved[2048];

@@ -897,7 +897,7 @@ int rw_diagnose_model_run(rw_model_series *out, const rw_model_spec *spec, const
     rw_log_level lvl = rw_log_get_level();
     rw_log_set_level(RW_LOG_ERROR);
     rw_progress_set_quiet(1);
-    rc = rw_campaign_run(&c, &ro, run_dir);
+    rc = rw_campaign_run(&c, NULL, run_dir); /* from the start: no --resume */
     rw_log_set_level(lvl);
     rw_registry_clear();
     if (rc < 0) {

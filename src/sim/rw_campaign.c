@@ -599,11 +599,12 @@ static int setup_directions(rw_campaign *cp)
     return 0;
 }
 
-static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_run_options *opt, const char *out_dir)
+static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_campaign_options *opt, const char *out_dir)
 {
+    static const rw_campaign_options defaults = RW_CAMPAIGN_OPTIONS_INIT;
     memset(cp, 0, sizeof *cp);
     cp->c = c;
-    cp->opt = opt;
+    cp->opt = opt ? *opt : defaults;
     cp->out_dir = out_dir;
     RW_CHECK(rw_vehicle_new(&cp->dir[0].veh, &c->vehicle));
     RW_CHECK(rw_line_new(&cp->dir[0].line, &c->line));
@@ -1102,7 +1103,7 @@ static int wheel_steps_end(rw_campaign *cp)
     return capped;
 }
 
-int rw_campaign_run(const rw_case *c, const rw_run_options *opt, const char *out_dir)
+int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char *out_dir)
 {
     rw_campaign cp;
     int rc = campaign_setup(&cp, c, opt, out_dir);
@@ -1111,7 +1112,7 @@ int rw_campaign_run(const rw_case *c, const rw_run_options *opt, const char *out
     double t0 = rw_wall_time();
     int R = c->campaign.rail_steps, W = c->campaign.wheel_steps;
     int start_r = 0, start_w = 0;
-    if (opt && opt->resume) {
+    if (cp.opt.resume) {
         rc = rw_campaign_checkpoint_load(&cp, &start_r, &start_w);
         if (rc < 0)
             goto cleanup;

@@ -71,7 +71,7 @@ typedef struct rw_campaign_dir {
 
 typedef struct rw_campaign {
     const rw_case *c;
-    const rw_run_options *opt;
+    rw_campaign_options opt;
     const char *out_dir;
     rw_campaign_dir dir[2];    /* [0] the way out, [1] the return trip (shuttle) */
     int ndir;                  /* 1 one way, 2 shuttle */
