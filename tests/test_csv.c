@@ -152,6 +152,45 @@ static void test_read_series(void **state)
 }
 
 /* Empty fields and infinities only with the flags that allow them. */
+/* RW_CSV_TEXT: labels kept as text and read as NaN, numbers as numbers, the rest as
+ * without the flag. */
+static void test_read_text(void **state)
+{
+    (void)state;
+    rw_csv_table t;
+    const char *text = "# labelled rows\nquantity,bin,lo,a,b\nfi_max,,,0.25,\nregion,surface,-inf,0.5,1e-3\n"
+                       "contacts,,,3,4\n";
+    assert_int_equal(rw_csv_read_string_flags(text, "l.csv", 2, RW_CSV_TEXT, &t), 0);
+    assert_string_equal(rw_csv_text(&t, 0, 1), ""); /* an empty field is text too */
+    rw_csv_free(&t);
+    assert_int_equal(rw_csv_read_string_flags(text, "l.csv", 2, RW_CSV_TEXT | RW_CSV_EMPTY_NAN, &t), 0);
+    assert_int_equal(t.nrows, 3);
+    assert_int_equal(t.ncols, 5);
+    assert_string_equal(rw_csv_text(&t, 0, 0), "fi_max");
+    assert_string_equal(rw_csv_text(&t, 1, 1), "surface");
+    assert_string_equal(rw_csv_text(&t, 1, 2), "-inf"); /* inf is text without RW_CSV_INF */
+    assert_null(rw_csv_text(&t, 0, 3));
+    assert_null(rw_csv_text(&t, 0, 1)); /* empty with RW_CSV_EMPTY_NAN: NaN, not text */
+    assert_null(rw_csv_text(&t, 2, 4));
+    assert_true(isnan(rw_csv_at(&t, 0, 0)));
+    assert_true(isnan(rw_csv_at(&t, 0, 4)));
+    assert_true(rw_csv_at(&t, 0, 3) == 0.25);
+    assert_true(rw_csv_at(&t, 1, 4) == 1e-3);
+    assert_true(rw_csv_at(&t, 2, 4) == 4.0);
+    rw_csv_free(&t);
+    assert_int_equal(rw_csv_read_string_flags(text, "l.csv", 2, RW_CSV_TEXT | RW_CSV_EMPTY_NAN | RW_CSV_INF, &t), 0);
+    assert_null(rw_csv_text(&t, 1, 2));
+    assert_true(isinf(rw_csv_at(&t, 1, 2)) && rw_csv_at(&t, 1, 2) < 0);
+    rw_csv_free(&t);
+    /* without the flag a label is an error that names the line and the column */
+    assert_int_equal(rw_csv_read_string_flags(text, "l.csv", 2, RW_CSV_EMPTY_NAN, &t), RW_EINPUT);
+    assert_non_null(strstr(rw_error_message(), "l.csv:3: column 1 (quantity)"));
+    /* a table of numbers has no text */
+    assert_int_equal(rw_csv_read_string_flags("a,b\n1,2\n", "n.csv", 2, RW_CSV_TEXT, &t), 0);
+    assert_null(rw_csv_text(&t, 0, 0));
+    rw_csv_free(&t);
+}
+
 static void test_read_flags(void **state)
 {
     (void)state;
@@ -178,6 +217,7 @@ int main(void)
         cmocka_unit_test(test_read_with_header_and_comments),
         cmocka_unit_test(test_read_separators),
         cmocka_unit_test(test_read_flags),
+        cmocka_unit_test(test_read_text),
         cmocka_unit_test(test_read_errors_name_line),
         cmocka_unit_test(test_read_file_roundtrip),
         cmocka_unit_test(test_read_series),

@@ -24,6 +24,8 @@ typedef struct rw_csv_table {
     char **names;        /* ncols column names, or NULL when the file has no header */
     size_t *line;        /* source line number of each row (for messages) */
     size_t header_line;  /* line of the header, 0 when none */
+    char **text;         /* with RW_CSV_TEXT: nrows * ncols, the text of each field that is not
+                            a number (its value NaN), NULL for numbers; NULL when none */
 } rw_csv_table;
 
 /* Read `path`.  min_cols: at least this many columns (0: any).  Every data row must
@@ -32,8 +34,9 @@ int rw_csv_read(const char *path, size_t min_cols, rw_csv_table *out);
 /* The same from a string (tests); `name` stands for the file name in messages. */
 int rw_csv_read_string(const char *text, const char *name, size_t min_cols, rw_csv_table *out);
 /* The same with flags: RW_CSV_EMPTY_NAN reads an empty field as NaN, RW_CSV_INF
- * accepts inf / -inf (e.g. the radius of a straight). */
-enum { RW_CSV_EMPTY_NAN = 1u << 0, RW_CSV_INF = 1u << 1 };
+ * accepts inf / -inf (e.g. the radius of a straight), RW_CSV_TEXT keeps a field that
+ * is not a number as text (rw_csv_text; its value NaN), e.g. a column of labels. */
+enum { RW_CSV_EMPTY_NAN = 1u << 0, RW_CSV_INF = 1u << 1, RW_CSV_TEXT = 1u << 2 };
 int rw_csv_read_flags(const char *path, size_t min_cols, unsigned flags, rw_csv_table *out);
 int rw_csv_read_string_flags(const char *text, const char *name, size_t min_cols, unsigned flags,
                              rw_csv_table *out);
@@ -58,6 +61,11 @@ int rw_csv_read_series_string(const char *text, const char *name, const rw_csv_s
 static inline double rw_csv_at(const rw_csv_table *t, size_t row, size_t col)
 {
     return t->data[row * t->ncols + col];
+}
+/* Text of field (row, col) read with RW_CSV_TEXT, or NULL when it is a number. */
+static inline const char *rw_csv_text(const rw_csv_table *t, size_t row, size_t col)
+{
+    return t->text ? t->text[row * t->ncols + col] : NULL;
 }
 /* Index of a named column, or -1. */
 long rw_csv_column(const rw_csv_table *t, const char *name);

@@ -59,6 +59,10 @@ void rw_csv_free(rw_csv_table *t)
         for (size_t i = 0; i < t->ncols; i++)
             free(t->names[i]);
     free(t->names);
+    if (t->text)
+        for (size_t i = 0; i < t->nrows * t->ncols; i++)
+            free(t->text[i]);
+    free(t->text);
     free(t->data);
     free(t->line);
     memset(t, 0, sizeof *t);
@@ -115,13 +119,23 @@ static size_t split(char *line, char **fields, size_t max, int *too_many)
 
 #define CSV_MAX_COLS 256
 
+/* RW_CSV_TEXT: room for the text of `rows` rows of ncols fields, the new ones NULL. */
+static int reserve_text(char ***text, size_t *cap, size_t rows, size_t ncols)
+{
+    size_t old = *cap;
+    RW_CHECK(rw_vec_reserve(text, cap, rows, ncols * sizeof **text, 64));
+    if (*cap > old)
+        memset(*text + old * ncols, 0, (*cap - old) * ncols * sizeof **text);
+    return 0;
+}
+
 static int parse(char *text, const char *name, size_t min_cols, unsigned flags, rw_csv_table *out)
 {
     int rc = 0;
-    size_t cap = 0, nrows = 0, ncols = 0;
+    size_t cap = 0, nrows = 0, ncols = 0, cap_text = 0;
     double *data = NULL;
     size_t *lines = NULL;
-    char **names = NULL;
+    char **names = NULL, **texts = NULL;
     char *fields[CSV_MAX_COLS];
     size_t lineno = 0;
     char *p = text;
@@ -180,7 +194,8 @@ static int parse(char *text, const char *name, size_t min_cols, unsigned flags, 
         }
         size_t cap_data = cap; /* rows of ncols values; cap counts for both: it grows last */
         if ((rc = rw_vec_reserve(&data, &cap_data, nrows + 1, ncols * sizeof *data, 64)) < 0 ||
-            (rc = RW_VEC_RESERVE(lines, cap, nrows + 1, 64)) < 0)
+            (rc = RW_VEC_RESERVE(lines, cap, nrows + 1, 64)) < 0 ||
+            ((flags & RW_CSV_TEXT) && (rc = reserve_text(&texts, &cap_text, nrows + 1, ncols)) < 0))
             goto cleanup;
         for (size_t i = 0; i < nf; i++) {
             char *end;
@@ -190,6 +205,16 @@ static int parse(char *text, const char *name, size_t min_cols, unsigned flags, 
                 continue;
             }
             double v = strtod(fields[i], &end);
+            int number = end != fields[i] && !*end && errno != ERANGE &&
+                         (isfinite(v) || (isinf(v) && (flags & RW_CSV_INF)));
+            if (!number && (flags & RW_CSV_TEXT)) {
+                if (!(texts[nrows * ncols + i] = strdup(fields[i]))) {
+                    rc = RW_ERROR(RW_ENOMEM, "out of memory");
+                    goto cleanup;
+                }
+                data[nrows * ncols + i] = NAN;
+                continue;
+            }
             if (end == fields[i] || *end) {
                 rc = RW_ERROR(RW_EINPUT, "%s:%zu: column %zu%s%s%s: '%s' is not a number", name, lineno, i + 1,
                               names ? " (" : "", names ? names[i] : "", names ? ")" : "", fields[i]);
@@ -222,6 +247,7 @@ static int parse(char *text, const char *name, size_t min_cols, unsigned flags, 
     out->data = data;
     out->line = lines;
     out->names = names;
+    out->text = texts;
     return 0;
 
 cleanup:
@@ -229,6 +255,10 @@ cleanup:
         for (size_t i = 0; i < ncols; i++)
             free(names[i]);
     free(names);
+    if (texts)
+        for (size_t i = 0; i < cap_text * ncols; i++)
+            free(texts[i]);
+    free(texts);
     free(data);
     free(lines);
     return rc;
