@@ -44,6 +44,12 @@
 #include "railwear/wearacc.h"
 #include "railwear/wrgeom.h"
 #include "rw_campaign_impl.h"
+#include "rw_campaign_io.h"
+#include "rw_campaign_plots.h"
+#include "rw_campaign_report.h"
+#include "rw_campaign_results.h"
+#include "rw_campaign_summary.h"
+#include "rw_checkpoint.h"
 
 #define PATH_MAX_LEN 4096
 
@@ -1103,6 +1109,22 @@ static int wheel_steps_end(rw_campaign *cp)
     return capped;
 }
 
+/* summary.json, report.md and the figures, from the step records and the files the
+ * run wrote (so that a resumed run reports every step). */
+static int write_final(rw_campaign *cp)
+{
+    rw_campaign_results res;
+    int rc = rw_campaign_results_load(&res, cp);
+    if (rc == 0)
+        rc = rw_campaign_summary_write(cp, &res);
+    if (rc == 0)
+        rc = rw_campaign_report_write(cp, &res);
+    if (rc == 0 && cp->c->output.plots)
+        rc = rw_campaign_plots_write(cp, &res);
+    rw_campaign_results_free(&res);
+    return rc;
+}
+
 int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char *out_dir)
 {
     rw_campaign cp;
@@ -1113,12 +1135,12 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
     int R = c->campaign.rail_steps, W = c->campaign.wheel_steps;
     int start_r = 0, start_w = 0;
     if (cp.opt.resume) {
-        rc = rw_campaign_checkpoint_load(&cp, &start_r, &start_w);
+        rc = rw_checkpoint_load(&cp, &start_r, &start_w);
         if (rc < 0)
             goto cleanup;
         RW_TRY(refresh_geometry(&cp));
     }
-    RW_TRY(rw_campaign_write_initial(&cp));
+    RW_TRY(rw_campaign_io_write_initial(&cp));
     cp.until_reached = 1;
     rw_progress_begin_unit(&cp.progress, "campaign", (double)(R * W), "runs");
     cp.runs_done = (double)(start_r * W + start_w);
@@ -1153,8 +1175,8 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
                 rr->passes_total = cp.rail_passes;
                 cp.nrail = cp.rail_step + 1;
             }
-            RW_TRY(rw_campaign_write_step(&cp, rec));
-            RW_TRY(rw_campaign_checkpoint_save(&cp, last_wheel ? cp.rail_step + 1 : cp.rail_step,
+            RW_TRY(rw_campaign_io_write_step(&cp, rec));
+            RW_TRY(rw_checkpoint_save(&cp, last_wheel ? cp.rail_step + 1 : cp.rail_step,
                                                last_wheel ? 0 : cp.wheel_step + 1));
             /* the outputs of the step are on disk before the new geometry is built (a
                shuttle builds it for each trip when the next step runs) */
@@ -1174,7 +1196,7 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
     }
     rw_progress_end(&cp.progress);
     cp.wall_s = rw_wall_time() - t0;
-    RW_TRY(rw_campaign_write_final(&cp));
+    RW_TRY(write_final(&cp));
 cleanup:
     if (rc < 0)
         rw_progress_end(&cp.progress);

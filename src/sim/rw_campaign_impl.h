@@ -1,12 +1,14 @@
-/* railwear — internals of the campaign driver shared by rw_campaign.c (the loop)
- * and rw_campaign_io.c (outputs, checkpoint). */
+/* railwear — internals of the campaign driver (rw_campaign.c, the loop) read by the
+ * modules it calls: rw_campaign_io.c (step files), rw_campaign_results.c,
+ * rw_campaign_summary.c, rw_campaign_report.c, rw_campaign_plots.c and
+ * rw_checkpoint.c.  None of them calls back into rw_campaign.c. */
 #ifndef RW_CAMPAIGN_IMPL_H
 #define RW_CAMPAIGN_IMPL_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "railwear/campaign.h"
-#include "railwear/csv.h"
 #include "railwear/dynamics.h"
 #include "railwear/indices.h"
 #include "railwear/progress.h"
@@ -131,17 +133,5 @@ typedef struct rw_campaign {
 } rw_campaign;
 
 int rw_campaign_canonical_profile(rw_profile **p);
-
-/* rw_campaign_io.c */
-int rw_campaign_write_initial(rw_campaign *cp);
-int rw_campaign_write_step(rw_campaign *cp, const rw_step_record *rec);
-int rw_campaign_write_final(rw_campaign *cp);
-int rw_campaign_checkpoint_save(rw_campaign *cp, int next_rail, int next_wheel);
-int rw_campaign_checkpoint_load(rw_campaign *cp, int *next_rail, int *next_wheel);
-/* The case's measured file (mileage_km, Hb_mm, Lbe_mm, Qr_mm; col: their columns). */
-int rw_campaign_measured_read(const rw_campaign *cp, rw_csv_table *t, size_t col[4]);
-
-/* rw_campaign_plots.c: the standard figures into out_dir/plots/ */
-int rw_campaign_plots(rw_campaign *cp);
 
 #endif

@@ -13,7 +13,7 @@
 #include "railwear/log.h"
 #include "railwear/profile.h"
 #include "railwear/rcf.h"
-#include "rw_campaign_impl.h"
+#include "rw_campaign_plots.h"
 
 #define PL_PATH 4096
 #define PL_MAX_CURVES 64
@@ -230,7 +230,7 @@ cleanup:
     return rc;
 }
 
-int rw_campaign_plots(rw_campaign *cp)
+int rw_campaign_plots_write(rw_campaign *cp, const rw_campaign_results *res)
 {
     char path[PL_PATH], file[PL_PATH], rel[256], title[256], wname[32];
     int rc = 0;
@@ -340,20 +340,12 @@ int rw_campaign_plots(rw_campaign *cp)
         for (size_t k = 0; k < cp->nsteps && cp->steps[k].rail_step == 1; k++)
             ns++;
         double *sim = calloc((size_t)ns * 7, sizeof(double));
-        rw_csv_table mt = {0};
-        int have_meas = 0;
+        const rw_csv_table *mt = &res->measured;
+        const size_t *mc = res->measured_col;
+        int have_meas = res->have_measured;
         if (!sim) {
             rc = RW_ERROR(RW_ENOMEM, "out of memory");
             goto cleanup;
-        }
-        size_t mc[4];
-        if (cp->c->measured && cp->c->measured[0]) {
-            rc = rw_campaign_measured_read(cp, &mt, mc);
-            if (rc < 0) {
-                free(sim);
-                goto cleanup;
-            }
-            have_meas = 1;
         }
         for (int k = 0; k < ns; k++) {
             const rw_refdims *rd = k == 0 ? &cp->refdims_new : &cp->steps[k - 1].wheels[cp->report_wheel].dims;
@@ -366,13 +358,13 @@ int rw_campaign_plots(rw_campaign *cp)
         int nq = 0;
         double *mkm = NULL, *mv = NULL;
         if (have_meas) {
-            mkm = calloc(mt.nrows, sizeof(double));
-            mv = calloc(3 * mt.nrows, sizeof(double));
+            mkm = calloc(mt->nrows, sizeof(double));
+            mv = calloc(3 * mt->nrows, sizeof(double));
             if (mkm && mv)
-                for (size_t i = 0; i < mt.nrows; i++) {
-                    mkm[i] = rw_csv_at(&mt, i, mc[0]);
+                for (size_t i = 0; i < mt->nrows; i++) {
+                    mkm[i] = rw_csv_at(mt, i, mc[0]);
                     for (int c = 0; c < 3; c++)
-                        mv[(size_t)c * mt.nrows + i] = rw_csv_at(&mt, i, mc[c + 1]);
+                        mv[(size_t)c * mt->nrows + i] = rw_csv_at(mt, i, mc[c + 1]);
                 }
         }
         for (int k = 0; k < 6; k++) {
@@ -387,9 +379,9 @@ int rw_campaign_plots(rw_campaign *cp)
             q[nq].sim_value = vals;
             q[nq].limit_lo = q[nq].limit_hi = NAN;
             if (k < 3 && have_meas && mkm && mv) {
-                q[nq].n_meas = (int)mt.nrows;
+                q[nq].n_meas = (int)mt->nrows;
                 q[nq].meas_mileage_km = mkm;
-                q[nq].meas_value = mv + (size_t)k * mt.nrows;
+                q[nq].meas_value = mv + (size_t)k * mt->nrows;
             }
             nq++;
         }
@@ -407,8 +399,6 @@ int rw_campaign_plots(rw_campaign *cp)
         free(mkm);
         free(mv);
         free(sim);
-        if (have_meas)
-            rw_csv_free(&mt);
         if (rc < 0)
             goto cleanup;
     }

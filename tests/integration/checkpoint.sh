@@ -13,6 +13,7 @@ state=$tmp/a/checkpoint/state.txt
 head -2 "$state" | grep -q "^railwear-checkpoint 2$" || fail "format line"
 grep -q "^written_by railwear " "$state" || fail "writer line"
 cp "$state" "$tmp/good.txt"
+cp "$tmp/a/summary.json" "$tmp/s1.json"
 
 # resume reads it back
 "$rw" "${args[@]}" --resume --out "$tmp/a" "$cfg" >"$tmp/r.log" 2>&1 || { fail "resume of a good checkpoint"; cat "$tmp/r.log"; }
@@ -37,5 +38,12 @@ expect "not a checkpoint" "not a railwear checkpoint"
 # a good checkpoint again: resumed to the same summary as the first run
 cp "$tmp/good.txt" "$state"
 "$rw" "${args[@]}" --resume --out "$tmp/a" "$cfg" >"$tmp/r2.log" 2>&1 || { fail "resume after the bad ones"; cat "$tmp/r2.log"; }
+cmp -s <(grep -v wall_s "$tmp/a/summary.json") <(grep -v wall_s "$tmp/s1.json") && echo "ok   same summary" \
+    || fail "resumed summary differs from the first run's"
+# the summary reads the steps' rcf_indices.csv back: a damaged one is an error naming file and line
+rcf=$tmp/a/steps/r01_w01/rcf_indices.csv
+line=$(grep -n '^fi_surf_max,' "$rcf" | cut -d: -f1)
+sed -i 's/^fi_surf_max,,,,[^,]*,/fi_surf_max,,,,/' "$rcf"
+expect "damaged rcf_indices.csv" "rcf_indices.csv:$line: "
 [ $fails -eq 0 ] && echo "checkpoint: all checks passed"
 exit $fails
