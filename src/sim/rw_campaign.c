@@ -57,7 +57,7 @@
 
 /* Rebuild a profile from its own knots (interpolating spline).  Every profile the
  * campaign keeps goes through this, and so does a profile read back from a
- * checkpoint (rw_campaign_io.c stores the knots exactly), so a resumed run continues
+ * checkpoint (rw_checkpoint.c stores the knots exactly), so a resumed run continues
  * from bit-identical profiles. */
 int rw_campaign_canonical_profile(rw_profile **p)
 {
