@@ -59,7 +59,7 @@
  * campaign keeps goes through this, and so does a profile read back from a
  * checkpoint (rw_checkpoint.c stores the knots exactly), so a resumed run continues
  * from bit-identical profiles. */
-int rw_campaign_canonical_profile(rw_profile **p)
+static int canonical_profile(rw_profile **p)
 {
     rw_profile *q = NULL;
     RW_CHECK(rw_profile_new_from_points(&q, rw_profile_y(*p), rw_profile_z(*p), rw_profile_n(*p),
@@ -625,8 +625,8 @@ static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_campaign_o
 
     RW_CHECK(load_body_profile(&cp->wheel_new, &c->wheel, RW_PROFILE_WHEEL));
     RW_CHECK(load_body_profile(&cp->rail_new, &c->rail, RW_PROFILE_RAIL));
-    RW_CHECK(rw_campaign_canonical_profile(&cp->wheel_new));
-    RW_CHECK(rw_campaign_canonical_profile(&cp->rail_new));
+    RW_CHECK(canonical_profile(&cp->wheel_new));
+    RW_CHECK(canonical_profile(&cp->rail_new));
     cp->wheel = calloc((size_t)cp->nwheels, sizeof *cp->wheel);
     cp->geom = calloc(cp->npairs, sizeof *cp->geom);
     cp->table = calloc(cp->npairs, sizeof *cp->table);
@@ -922,7 +922,7 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
                             cp->rail_step + 1);
             return rc;
         }
-        RW_CHECK(rw_campaign_canonical_profile(&next));
+        RW_CHECK(canonical_profile(&next));
         rw_profile_free(cp->wheel[w]);
         cp->wheel[w] = next;
         double *cum = cp->wheel_wear_cum + (size_t)w * n;
@@ -1032,7 +1032,7 @@ static int rail_step(rw_campaign *cp, rw_rail_record *rr)
                                 cp->rail_step + 1);
                 return rc;
             }
-            RW_CHECK(rw_campaign_canonical_profile(&next));
+            RW_CHECK(canonical_profile(&next));
             rw_profile_free(cp->rail[side]);
             cp->rail[side] = next;
         }

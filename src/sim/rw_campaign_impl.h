@@ -132,6 +132,4 @@ typedef struct rw_campaign {
     double wall_s;
 } rw_campaign;
 
-int rw_campaign_canonical_profile(rw_profile **p);
-
 #endif

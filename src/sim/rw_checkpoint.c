@@ -75,7 +75,8 @@ static int read_doubles(FILE *fp, const char *name, double *v, size_t n, const c
     return 0;
 }
 
-/* Knots of a profile, exactly (%.17g, metres); rebuilt by rw_campaign_canonical_profile. */
+/* Knots of a profile, exactly (%.17g, metres); read back as rw_campaign.c rebuilds every
+ * profile it keeps (an interpolating spline through them). */
 static void write_profile_exact(FILE *o, const char *tag, const rw_profile *p)
 {
     size_t n = rw_profile_n(p);
