@@ -55,10 +55,11 @@ test: railwear $(TEST_BIN)
 asan:
 	$(MAKE) BUILD=build-asan OPT=-O1 EXTRA_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" EXTRA_LDFLAGS="-fsanitize=address,undefined" build-asan/railwear
 
-# the sanitizer pass: every unit test and integration script, the diagnose suite on one
-# pair of effects (RW_DIAGNOSE_SHORT; the native `make test` runs all of it)
+# the sanitizer pass: every unit test and the integration scripts not marked
+# "# pass: native" (RW_SANITIZER_PASS, tools/run-tests.sh), the diagnose suite on one
+# pair of effects (RW_DIAGNOSE_SHORT); the native `make test` runs all of them in full
 asan-test:
-	RW_DIAGNOSE_SHORT=1 $(MAKE) BUILD=build-asan OPT=-O1 EXTRA_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" EXTRA_LDFLAGS="-fsanitize=address,undefined" RW_RAILWEAR=build-asan/railwear test-only
+	RW_SANITIZER_PASS=1 RW_DIAGNOSE_SHORT=1 $(MAKE) BUILD=build-asan OPT=-O1 EXTRA_CFLAGS="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" EXTRA_LDFLAGS="-fsanitize=address,undefined" RW_RAILWEAR=build-asan/railwear test-only
 
 test-only: $(BUILD)/railwear $(TEST_BIN)
 	@RW_RAILWEAR=$(BUILD)/railwear tools/run-tests.sh $(BUILD) $(TEST_BIN)

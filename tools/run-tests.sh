@@ -6,10 +6,15 @@
 # A unit test skips with cmocka's skip() ("[  SKIPPED ]" lines); an integration
 # script that cannot run its checks prints a line starting "SKIP:" with the reason
 # and exits 77.
+# RW_SANITIZER_PASS=1 (make asan-test): the integration scripts marked with a line
+# "# pass: native" (the long discretisation and validation-size runs) are left to the
+# native pass and listed as such; every other script and every unit test runs.
 set -u
 build=$1; shift
 passed=0; failed=0; skipped=0; failed_names=(); skipped_names=()
 export RW_RAILWEAR=${RW_RAILWEAR:-./railwear}
+export RW_BUILD=$build
+native_only=()
 for t in "$@"; do
     name=$(basename "$t")
     log="$build/tests/$name.log"
@@ -38,6 +43,9 @@ done
 for s in tests/integration/*.sh; do
     [ -e "$s" ] || continue
     name=$(basename "$s" .sh)
+    if [ "${RW_SANITIZER_PASS:-0}" = 1 ] && grep -q '^# pass: native' "$s"; then
+        native_only+=("integration/$name"); continue
+    fi
     log="$build/tests/integration_$name.log"
     mkdir -p "$build/tests"
     t0=$SECONDS
@@ -50,6 +58,7 @@ for s in tests/integration/*.sh; do
     else failed=$((failed + 1)); failed_names+=("integration/$name"); echo "FAIL  integration/$name (see $log)"; tail -20 "$log"; fi
 done
 echo
+[ ${#native_only[@]} -gt 0 ] && echo "run by the native pass only (make test): ${native_only[*]}"
 [ ${#failed_names[@]} -gt 0 ] && echo "failed: ${failed_names[*]}"
 [ ${#skipped_names[@]} -gt 0 ] && echo "skipped: ${skipped_names[*]}"
 echo "$passed passed, $failed failed, $skipped skipped"

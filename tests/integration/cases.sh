@@ -182,8 +182,9 @@ PY
 # q0 = beta F V0 / A_w (001 eq. 1 beta, block 2 x 320 x 80 mm, band 2 pi R x 80 mm), F the
 # wheel's share of (M + rotating) x 0.3 m/s^2.  Convection and rail chill only lower it: the
 # model must lie in [0.2, 1.0] of the closed form (001's conductance chill takes most of it).
-if make -s build/bench/bench_thermal >"$tmp/bench_make.log" 2>&1; then
-    build/bench/bench_thermal --mode line --length 600 >"$tmp/bench.txt" 2>&1 || fail "bench_thermal"
+bench=${RW_BUILD:-build}/bench/bench_thermal
+if make -s "$bench" >"$tmp/bench_make.log" 2>&1; then
+    "$bench" --mode line --length 600 >"$tmp/bench.txt" 2>&1 || fail "bench_thermal"
     python3 - "$tmp/bench.txt" <<'PY' || fails=$((fails + 1))
 import math, sys
 peak = None
@@ -212,7 +213,7 @@ assert 0.2 * dT <= rise <= dT, "tread temperature rise outside [0.2, 1] x the cl
 print("ok   erri: tread temperature rise of the stop in the band of the closed form")
 PY
 else
-    fail "build of build/bench/bench_thermal"
+    fail "build of $bench"
     tail -5 "$tmp/bench_make.log"
 fi
 

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# pass: native (eight whole-line dynamics runs: the sanitizer pass leaves it to make test)
 # Discretisation of the campaign, on the whole Florence line (one wheel step).
 # Asserted: halving the contact-state sampling distance (0.5 -> 0.25 m) changes
 #  - the wear VOLUME rate of the vehicle (the area removed from all wheel profiles per
