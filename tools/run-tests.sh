@@ -40,6 +40,13 @@ for t in "$@"; do
         echo "SKIP  $name: $k test(s): $(grep -E '^\[  SKIPPED \] [a-z_]' "$log" | awk '{print $4}' | sort -u | tr '\n' ' ')"
     fi
 done
+# the structure: no files of src/ that call or include each other in a circle
+mkdir -p "$build/tests"
+if python3 tools/check-cycles.py "$build" >"$build/tests/check-cycles.log" 2>&1; then
+    passed=$((passed + 1)); echo "ok    structure/cycles"
+else
+    failed=$((failed + 1)); failed_names+=("structure/cycles"); echo "FAIL  structure/cycles"; cat "$build/tests/check-cycles.log"
+fi
 for s in tests/integration/*.sh; do
     [ -e "$s" ] || continue
     name=$(basename "$s" .sh)
