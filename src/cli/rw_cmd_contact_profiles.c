@@ -8,9 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
-
 #include "railwear/chart.h"
 #include "railwear/cliopt.h"
 #include "railwear/commands.h"
@@ -21,6 +18,7 @@
 #include "railwear/json.h"
 #include "railwear/kp.h"
 #include "railwear/profile.h"
+#include "railwear/roots.h"
 #include "railwear/wrgeom.h"
 
 #define MAXP RW_WRGEOM_MAX_POINTS
@@ -48,7 +46,6 @@ typedef struct wheel_ctx {
     rw_gap_ws *gap;
     point_patch pp[MAXP];
     double Estar;
-    int failed;
 } wheel_ctx;
 
 enum {
@@ -203,46 +200,33 @@ static int point_at(wheel_ctx *w, int k, double d)
 }
 
 /* Vertical load of the wheel carried at main-point approach d, minus the target. */
-static double load_residual(double d, void *ctx)
+static int load_residual(void *ctx, double d, double *r)
 {
     wheel_ctx *w = ctx;
     double Q = 0.0;
     for (int k = 0; k < w->side->n; k++) {
-        if (point_at(w, k, d - w->side->p[k].separation) < 0) {
-            w->failed = 1;
-            return NAN;
-        }
+        RW_CHECK(point_at(w, k, d - w->side->p[k].separation));
         Q += w->pp[k].N * cos(w->side->p[k].contact_angle);
     }
-    return Q - w->o->load;
+    *r = Q - w->o->load;
+    return 0;
 }
 
 /* The approach that carries the wheel load (bracket by doubling, then Brent). */
 static int solve_wheel(wheel_ctx *w)
 {
-    double hi = 20e-6;
-    while (load_residual(hi, w) < 0.0 && hi < 0.02)
+    double hi = 20e-6, r = NAN;
+    int rc;
+    while ((rc = load_residual(w, hi, &r)) == 0 && r < 0.0 && hi < 0.02)
         hi *= 2.0;
-    if (w->failed || !(load_residual(hi, w) >= 0.0))
+    if (rc < 0 || !(r >= 0.0))
         return RW_ERROR(RW_ENUMERIC, "no approach up to %g m carries the wheel load %g N", hi, w->o->load);
-    gsl_function F = {load_residual, w};
-    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    if (!s)
-        return RW_ERROR(RW_ENOMEM, "root finder");
-    int rc = gsl_root_fsolver_set(s, &F, 0.0, hi) == GSL_SUCCESS ? 0 : RW_ERROR(RW_ENUMERIC, "root bracket");
-    for (int it = 0; rc == 0 && it < 100; it++) {
-        if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS || w->failed) {
-            rc = RW_ERROR(RW_ENUMERIC, "root iteration");
-            break;
-        }
-        if (gsl_root_test_interval(gsl_root_fsolver_x_lower(s), gsl_root_fsolver_x_upper(s), 1e-12, 1e-9) ==
-            GSL_SUCCESS)
-            break;
-    }
-    double d = gsl_root_fsolver_root(s);
-    gsl_root_fsolver_free(s);
+    const rw_bracket_tol tol = {1e-12, 1e-9, 0.0, 100};
+    double d;
+    rc = rw_root_brent(load_residual, w, 0.0, hi, &tol, &d, &r); /* leaves the patches of the root */
+    if (rc == RW_BRACKET_NONE)
+        return RW_ERROR(RW_ENUMERIC, "root bracket");
     RW_CHECK(rc);
-    load_residual(d, w); /* leave the patches of the root */
     for (int k = 0; k < w->side->n; k++)
         point_hertz(&w->pp[k].hz, w->pp[k].g, w->pp[k].N > 0 ? w->pp[k].N : 1.0, w->Estar);
     return 0;

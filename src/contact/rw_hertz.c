@@ -5,11 +5,11 @@
 #include <pthread.h>
 
 #include <gsl/gsl_errno.h>
-#include <gsl/gsl_roots.h>
 #include <gsl/gsl_sf_ellint.h>
 #include <gsl/gsl_spline.h>
 
 #include "railwear/error.h"
+#include "railwear/roots.h"
 
 int rw_hertz_elastic(rw_elastic *out, double E1, double nu1, double E2, double nu2)
 {
@@ -102,17 +102,14 @@ static void hz_build(void)
     hz_ok = 1;
 }
 
-struct root_par {
-    double u;
-};
-
-static double root_f(double t, void *p)
+/* ln(ratio) at t = -ln k, minus the target u. */
+static int root_f(void *ctx, double t, double *f)
 {
-    const struct root_par *rp = p;
+    const double *u = ctx;
     double r, K, E;
-    if (ratio_of_k(exp(-t), &r, &K, &E) < 0)
-        return NAN;
-    return log(r) - rp->u;
+    RW_CHECK(ratio_of_k(exp(-t), &r, &K, &E));
+    *f = log(r) - *u;
+    return 0;
 }
 
 /* Solve t = -ln(minor/major) for u = ln(ratio) by Brent's method. */
@@ -122,33 +119,15 @@ static int solve_t(double u, double *t_out)
         *t_out = 0.0;
         return 0;
     }
-    struct root_par rp = { u };
-    gsl_function F = { root_f, &rp };
     /* ratio >= k^(-1) and <= k^(-2) roughly: bracket t in [u/2.5, u+1] widened */
-    double lo = 0.0, hi = u + 2.0;
-    while (root_f(hi, &rp) < 0.0 && hi < 700.0)
+    double lo = 0.0, hi = u + 2.0, f;
+    while (root_f(&u, hi, &f) == 0 && f < 0.0 && hi < 700.0)
         hi *= 2.0;
-    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-    if (!s)
-        return RW_ERROR(RW_ENOMEM, "root solver allocation failed");
-    int rc = 0;
-    if (gsl_root_fsolver_set(s, &F, lo, hi) != GSL_SUCCESS) {
-        rc = RW_ERROR(RW_ENUMERIC, "Hertz eccentricity: no bracket for ln ratio %g", u);
-        goto cleanup;
-    }
-    for (int it = 0; it < 200; it++) {
-        if (gsl_root_fsolver_iterate(s) != GSL_SUCCESS) {
-            rc = RW_ERROR(RW_ENUMERIC, "Hertz eccentricity iteration failed");
-            goto cleanup;
-        }
-        double a = gsl_root_fsolver_x_lower(s), b = gsl_root_fsolver_x_upper(s);
-        if (gsl_root_test_interval(a, b, 1e-15, 1e-14) == GSL_SUCCESS)
-            break;
-    }
-    *t_out = gsl_root_fsolver_root(s);
-cleanup:
-    gsl_root_fsolver_free(s);
-    return rc;
+    const rw_bracket_tol tol = {1e-15, 1e-14, 0.0, 200};
+    int rc = rw_root_brent(root_f, &u, lo, hi, &tol, t_out, &f);
+    if (rc == RW_BRACKET_NONE)
+        return RW_ERROR(RW_ENUMERIC, "Hertz eccentricity: no bracket for ln ratio %g", u);
+    return rc < 0 ? rc : 0;
 }
 
 static int check_args(double N, double A, double B, double Estar)
