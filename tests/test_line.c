@@ -257,6 +257,17 @@ static void test_csv_speed(void **state)
     p.speed = sp;
     assert_int_equal(rw_line_new(&L, &p), RW_EINPUT);
     assert_non_null(strstr(rw_error_message(), ":2:"));
+    /* distances that do not increase, and a negative speed, name their line */
+    const char *bad[] = {"# s, v\n0, 0\n100, 36\n100, 36\n", "distance_m,speed_kmh\n0, 0\n\n100, -1\n"};
+    const char *what[] = {"increase", ">= 0"};
+    for (int k = 0; k < 2; k++) {
+        f = fopen(path, "w");
+        fputs(bad[k], f);
+        fclose(f);
+        assert_int_equal(rw_line_new(&L, &p), RW_EINPUT);
+        assert_non_null(strstr(rw_error_message(), ":4:"));
+        assert_non_null(strstr(rw_error_message(), what[k]));
+    }
     rw_test_rmtree(dir);
 }
 

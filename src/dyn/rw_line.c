@@ -1,13 +1,12 @@
 /* railwear — line model: layout, cant, speed profile, features, friction. */
 #include "railwear/line.h"
 
-#include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "railwear/csv.h"
 #include "railwear/error.h"
 #include "railwear/linegeo.h"
 
@@ -271,51 +270,35 @@ static double section_cant(const rw_line_section *q)
     return 0.0;
 }
 
+/* The speed table: rows of distance_m, speed_kmh (further columns ignored). */
 static int read_speed_csv(const char *path, double **ds, double **dv, size_t *n)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
-        return RW_ERROR(RW_EIO, "%s: cannot open speed table: %s", path, strerror(errno));
-    char buf[512];
-    size_t cap = 0, cnt = 0, lineno = 0;
-    double *a = NULL, *b = NULL;
+    rw_csv_table t;
+    RW_CHECK(rw_csv_read(path, 2, &t));
+    double *a = malloc(t.nrows * sizeof *a), *b = malloc(t.nrows * sizeof *b);
     int rc = 0;
-    while (fgets(buf, sizeof buf, f)) {
-        lineno++;
-        char *c = buf;
-        while (isspace((unsigned char)*c))
-            c++;
-        if (!*c || *c == '#' || isalpha((unsigned char)*c))
-            continue;   /* blank, comment or header */
-        for (char *q = c; *q; q++)
-            if (*q == ',' || *q == ';' || *q == '\t')
-                *q = ' ';
-        double x, y;
-        if (sscanf(c, "%lf %lf", &x, &y) != 2 || !isfinite(x) || !isfinite(y) || y < 0) {
-            rc = RW_ERROR(RW_EINPUT, "%s:%zu: expected 'distance_m, speed_kmh'", path, lineno);
-            goto cleanup;
-        }
-        if (cnt && x <= a[cnt - 1]) {
-            rc = RW_ERROR(RW_EINPUT, "%s:%zu: distances must increase", path, lineno);
-            goto cleanup;
-        }
-        if (cnt == cap) {
-            cap = cap ? 2 * cap : 64;
-            double *na = realloc(a, cap * sizeof *a), *nb;
-            if (!na) { rc = RW_ERROR(RW_ENOMEM, "speed table"); goto cleanup; }
-            a = na;
-            nb = realloc(b, cap * sizeof *b);
-            if (!nb) { rc = RW_ERROR(RW_ENOMEM, "speed table"); goto cleanup; }
-            b = nb;
-        }
-        a[cnt] = x;
-        b[cnt] = y * KMH;
-        cnt++;
+    if (!a || !b) {
+        rc = RW_ERROR(RW_ENOMEM, "speed table");
+        goto cleanup;
     }
-    if (cnt < 2)
+    for (size_t i = 0; i < t.nrows; i++) {
+        a[i] = rw_csv_at(&t, i, 0);
+        b[i] = rw_csv_at(&t, i, 1) * KMH;
+        if (rw_csv_at(&t, i, 1) < 0) {
+            rc = RW_ERROR(RW_EINPUT, "%s:%zu: speed %g km/h must be >= 0", path, t.line[i], rw_csv_at(&t, i, 1));
+            goto cleanup;
+        }
+        if (i && !(a[i] > a[i - 1])) {
+            rc = RW_ERROR(RW_EINPUT, "%s:%zu: distances must increase (%g m after %g m)", path, t.line[i], a[i],
+                          a[i - 1]);
+            goto cleanup;
+        }
+    }
+    if (t.nrows < 2)
         rc = RW_ERROR(RW_EINPUT, "%s: speed table needs at least 2 rows", path);
 cleanup:
-    fclose(f);
+    *n = t.nrows;
+    rw_csv_free(&t);
     if (rc < 0) {
         free(a);
         free(b);
@@ -323,7 +306,6 @@ cleanup:
     }
     *ds = a;
     *dv = b;
-    *n = cnt;
     return 0;
 }
 
