@@ -26,6 +26,7 @@
 #include "railwear/refdims.h"
 #include "railwear/profile.h"
 #include "railwear/roots.h"
+#include "railwear/vec.h"
 
 /* ---- quantities ----------------------------------------------------------------------- */
 
@@ -384,14 +385,10 @@ static int jstring(jparser *j, char **out)
             default: ch = e; break;
             }
         }
-        if (n + 2 > cap) {
-            cap *= 2;
-            char *t = realloc(s, cap);
-            if (!t) {
-                free(s);
-                return RW_ERROR(RW_ENOMEM, "out of memory");
-            }
-            s = t;
+        int rc = RW_VEC_RESERVE(s, cap, n + 2, 32);
+        if (rc < 0) {
+            free(s);
+            return rc;
         }
         s[n++] = ch;
     }
@@ -509,37 +506,6 @@ static double jnum(const jnode *obj, const char *key)
     return (n && n->type == J_NUM) ? n->num : NAN;
 }
 
-static int read_text(char **out, const char *path)
-{
-    FILE *fp = fopen(path, "rb");
-    if (!fp)
-        return RW_ERROR(RW_EIO, "%s: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *s = malloc(cap);
-    if (!s) {
-        fclose(fp);
-        return RW_ERROR(RW_ENOMEM, "out of memory");
-    }
-    size_t got;
-    while ((got = fread(s + n, 1, cap - n - 1, fp)) > 0) {
-        n += got;
-        if (n + 1 >= cap) {
-            cap *= 2;
-            char *t = realloc(s, cap);
-            if (!t) {
-                free(s);
-                fclose(fp);
-                return RW_ERROR(RW_ENOMEM, "out of memory");
-            }
-            s = t;
-        }
-    }
-    fclose(fp);
-    s[n] = '\0';
-    *out = s;
-    return 0;
-}
-
 /* ---- model series -------------------------------------------------------------------- */
 
 void rw_model_series_free(rw_model_series *s)
@@ -624,7 +590,8 @@ int rw_model_series_read(rw_model_series *out, const char *run_dir, const char *
     int rc = 0;
     memset(out, 0, sizeof *out);
     snprintf(path, sizeof path, "%s/summary.json", run_dir);
-    RW_TRY(read_text(&text, path));
+    size_t len;
+    RW_TRY(rw_read_file(path, &text, &len));
     jparser jp = {.p = text, .begin = text, .name = path, .depth = 0};
     RW_TRY(jvalue(&jp, &root));
     const jnode *steps = jget(root, "steps");

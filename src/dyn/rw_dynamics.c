@@ -28,6 +28,7 @@
 #include "railwear/hertz.h"
 #include "railwear/kalker.h"
 #include "railwear/roots.h"
+#include "railwear/vec.h"
 
 #define G_ACC 9.80665
 #define MAXP RW_WRGEOM_MAX_POINTS
@@ -1338,23 +1339,13 @@ static int record_grow(rw_dyn_record *r, size_t nstate, size_t np)
     if (r->nstate != nstate || r->np != np)
         return RW_ERROR(RW_EINPUT, "dynamics: a kinematic record holds %zu states and %zu pairs, not %zu and %zu",
                         r->nstate, r->np, nstate, np);
-    if (r->n < r->cap)
-        return 0;
-    size_t cap = r->cap ? 2 * r->cap : 4096;
-    double *t = realloc(r->t, cap * sizeof *t);
-    if (t) r->t = t;
-    double *ds = t ? realloc(r->ds, cap * sizeof *ds) : NULL;
-    if (ds) r->ds = ds;
-    double *y = ds ? realloc(r->y, cap * nstate * sizeof *y) : NULL;
-    if (y) r->y = y;
-    double *fy = y ? realloc(r->fy, cap * np * sizeof *fy) : NULL;
-    if (fy) r->fy = fy;
-    unsigned char *fl = fy ? realloc(r->flange, cap * np) : NULL;
-    if (!fl)
-        return RW_ERROR(RW_ENOMEM, "dynamics: out of memory for %zu recorded samples", cap);
-    r->flange = fl;
-    r->cap = cap;
-    return 0;
+    /* one capacity in samples for all five arrays: r->cap grows last */
+    size_t need = r->n + 1, ct = r->cap, cd = r->cap, cy = r->cap, cf = r->cap;
+    RW_CHECK(RW_VEC_RESERVE(r->t, ct, need, 4096));
+    RW_CHECK(RW_VEC_RESERVE(r->ds, cd, need, 4096));
+    RW_CHECK(rw_vec_reserve(&r->y, &cy, need, nstate * sizeof *r->y, 4096));
+    RW_CHECK(rw_vec_reserve(&r->fy, &cf, need, np * sizeof *r->fy, 4096));
+    return rw_vec_reserve(&r->flange, &r->cap, need, np, 4096);
 }
 
 static int emit_samples(rw_dynamics *d, double t, const double *y, double ds, const rw_contact_sink *sink)

@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "railwear/error.h"
+#include "railwear/vec.h"
 
 double rw_hunting_amplitude(const double *y, size_t i0, size_t n)
 {
@@ -93,14 +94,7 @@ static int record(void *ctx, const rw_dyn_progress *pg)
     double st[4];
     (void)pg;
     RW_CHECK(rw_dynamics_body_state(tr->d, (size_t)tr->body, st));
-    if (tr->n == tr->cap) {
-        size_t nc = tr->cap ? 2 * tr->cap : 8192;
-        double *ny = realloc(tr->y, nc * sizeof *ny);
-        if (!ny)
-            return RW_ERROR(RW_ENOMEM, "hunting: %zu samples", nc);
-        tr->y = ny;
-        tr->cap = nc;
-    }
+    RW_CHECK(RW_VEC_RESERVE(tr->y, tr->cap, tr->n + 1, 8192));
     tr->y[tr->n++] = st[0];
     /* the cycle has died out: the last 200 samples (after the first third) all tiny */
     if (tr->n > 200 && 3 * tr->n > tr->nexp && fabs(st[0]) < tr->a_dead &&

@@ -19,6 +19,7 @@
 #include "railwear/hertz.h"
 #include "railwear/kalker.h"
 #include "railwear/line.h"
+#include "railwear/vec.h"
 
 /* ---- Nadal, Y/Q, wear number -------------------------------------------------------- */
 
@@ -642,14 +643,7 @@ static int crit_record(void *ctx, const rw_dyn_progress *pg)
     (void)pg;
     if (rw_dynamics_body_state(tr->d, (size_t)tr->body, st) < 0)
         return RW_ERROR(RW_EINTERNAL, "critical speed: no body %d", tr->body);
-    if (tr->n == tr->cap) {
-        size_t nc = tr->cap ? 2 * tr->cap : 4096;
-        double *ny = realloc(tr->y, nc * sizeof *ny);
-        if (!ny)
-            return RW_ERROR(RW_ENOMEM, "critical speed: out of memory");
-        tr->y = ny;
-        tr->cap = nc;
-    }
+    RW_CHECK(RW_VEC_RESERVE(tr->y, tr->cap, tr->n + 1, 4096));
     tr->y[tr->n++] = st[0];
     /* stop early once the motion has died out (both displacement and velocity) */
     if (tr->n > 200 && fabs(st[0]) < 0.2 * tr->y_negligible) {

@@ -16,6 +16,7 @@
 #include "railwear/error.h"
 #include "railwear/jsonread.h"
 #include "railwear/pathspline.h"
+#include "railwear/vec.h"
 
 
 
@@ -421,13 +422,7 @@ static int build_sections(rw_linegeo *g, const piece *pc, size_t m, const double
             while (j < n && (ex->speed[j] == v || (isnan(v) && isnan(ex->speed[j]))))
                 j++;
             if (v > 0) {
-                if (g->nlimits == cap) {
-                    cap = cap ? 2 * cap : 8;
-                    rw_line_limit *nl = realloc(g->limits, cap * sizeof *nl);
-                    if (!nl)
-                        return RW_ERROR(RW_ENOMEM, "line geometry");
-                    g->limits = nl;
-                }
+                RW_CHECK(RW_VEC_RESERVE(g->limits, cap, g->nlimits + 1, 8));
                 g->limits[g->nlimits++] = (rw_line_limit){bnd[i] - bnd[0], bnd[j] - bnd[0], v};
             }
             i = j;

@@ -10,6 +10,7 @@
 #include <umfpack.h>
 
 #include "railwear/error.h"
+#include "railwear/vec.h"
 
 enum { NDOF_NODE = 5 };                 /* uz, duz/dx, uy, duy/dx, phi */
 enum { D_UZ = 0, D_SZ = 1, D_UY = 2, D_SY = 3, D_PHI = 4 };
@@ -77,22 +78,12 @@ static int trip_add(trip *t, size_t i, size_t j, double k, double c, double m)
         i = j;
         j = s;
     }
-    if (t->n == t->cap) {
-        size_t cap = t->cap ? 2 * t->cap : 4096;
-        int *ni = realloc(t->i, cap * sizeof *ni);
-        if (ni) t->i = ni;
-        int *nj = realloc(t->j, cap * sizeof *nj);
-        if (nj) t->j = nj;
-        double *nk = realloc(t->k, cap * sizeof *nk);
-        if (nk) t->k = nk;
-        double *nc = realloc(t->c, cap * sizeof *nc);
-        if (nc) t->c = nc;
-        double *nm = realloc(t->m, cap * sizeof *nm);
-        if (nm) t->m = nm;
-        if (!ni || !nj || !nk || !nc || !nm)
-            return RW_ERROR(RW_ENOMEM, "track assembly: out of memory");
-        t->cap = cap;
-    }
+    size_t need = t->n + 1, ci = t->cap, cj = t->cap, ck = t->cap, cc = t->cap; /* t->cap grows last */
+    RW_CHECK(RW_VEC_RESERVE(t->i, ci, need, 4096));
+    RW_CHECK(RW_VEC_RESERVE(t->j, cj, need, 4096));
+    RW_CHECK(RW_VEC_RESERVE(t->k, ck, need, 4096));
+    RW_CHECK(RW_VEC_RESERVE(t->c, cc, need, 4096));
+    RW_CHECK(RW_VEC_RESERVE(t->m, t->cap, need, 4096));
     t->i[t->n] = (int)i;
     t->j[t->n] = (int)j;
     t->k[t->n] = k;

@@ -16,6 +16,7 @@
 
 #include "railwear/error.h"
 #include "railwear/refdims.h"
+#include "railwear/vec.h"
 
 #define SAMPLE_DS 0.1 /* mm */
 
@@ -33,21 +34,10 @@ static void pb_add(pbuf *b, double y, double z)
         return;
     if (b->n > 0 && hypot(y - b->y[b->n - 1], z - b->z[b->n - 1]) < 1e-5)
         return;
-    if (b->n == b->cap) {
-        size_t cap = b->cap ? 2 * b->cap : 1024;
-        double *ny = realloc(b->y, cap * sizeof *ny);
-        if (!ny) {
-            b->oom = 1;
-            return;
-        }
-        b->y = ny;
-        double *nz = realloc(b->z, cap * sizeof *nz);
-        if (!nz) {
-            b->oom = 1;
-            return;
-        }
-        b->z = nz;
-        b->cap = cap;
+    size_t cap_y = b->cap; /* one capacity for both: it grows last */
+    if (RW_VEC_RESERVE(b->y, cap_y, b->n + 1, 1024) < 0 || RW_VEC_RESERVE(b->z, b->cap, b->n + 1, 1024) < 0) {
+        b->oom = 1;
+        return;
     }
     b->y[b->n] = y;
     b->z[b->n] = z;

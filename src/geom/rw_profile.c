@@ -16,6 +16,7 @@
 
 #include "railwear/error.h"
 #include "railwear/fsutil.h"
+#include "railwear/vec.h"
 
 #define DUP_TOL 1e-9      /* m: consecutive points closer than this are duplicates */
 #define REVERSE_TOL 1e-7  /* m: tolerated backward step of y (noise on vertical walls) */
@@ -896,22 +897,10 @@ typedef struct {
 
 static int pt_push(pt_buf *b, double y, double z, int line)
 {
-    if (b->n == b->cap) {
-        size_t cap = b->cap ? 2 * b->cap : 512;
-        double *ny = realloc(b->y, cap * sizeof *ny);
-        if (!ny)
-            return RW_ERROR(RW_ENOMEM, "profile reader: out of memory");
-        b->y = ny;
-        double *nz = realloc(b->z, cap * sizeof *nz);
-        if (!nz)
-            return RW_ERROR(RW_ENOMEM, "profile reader: out of memory");
-        b->z = nz;
-        int *nl = realloc(b->line, cap * sizeof *nl);
-        if (!nl)
-            return RW_ERROR(RW_ENOMEM, "profile reader: out of memory");
-        b->line = nl;
-        b->cap = cap;
-    }
+    size_t cap_y = b->cap, cap_z = b->cap; /* one capacity for all three: it grows last */
+    RW_CHECK(RW_VEC_RESERVE(b->y, cap_y, b->n + 1, 512));
+    RW_CHECK(RW_VEC_RESERVE(b->z, cap_z, b->n + 1, 512));
+    RW_CHECK(RW_VEC_RESERVE(b->line, b->cap, b->n + 1, 512));
     b->y[b->n] = y;
     b->z[b->n] = z;
     b->line[b->n] = line;

@@ -16,6 +16,7 @@
 #include <GL/osmesa.h>
 
 #include "railwear/error.h"
+#include "railwear/vec.h"
 
 #define RW_CANVAS_MAX_SIDE 8192
 
@@ -357,17 +358,7 @@ void rw_canvas_clip_reset(rw_canvas *c)
 
 static int vtx_reserve(rw_canvas *c, size_t nfloat)
 {
-    if (c->vtx_len + nfloat <= c->vtx_cap)
-        return 0;
-    size_t cap = c->vtx_cap ? c->vtx_cap : 4096;
-    while (cap < c->vtx_len + nfloat)
-        cap *= 2;
-    float *p = realloc(c->vtx, cap * sizeof *p);
-    if (!p)
-        return RW_ERROR(RW_ENOMEM, "canvas vertex buffer (%zu floats)", cap);
-    c->vtx = p;
-    c->vtx_cap = cap;
-    return 0;
+    return RW_VEC_RESERVE(c->vtx, c->vtx_cap, c->vtx_len + nfloat, 4096);
 }
 
 static void put2(rw_canvas *c, double x, double y)
@@ -487,14 +478,7 @@ static int tess_run(rw_canvas *c, int n, const double *p, double hw)
 
 static int run_push(rw_canvas *c, size_t *len, double x, double y)
 {
-    if (*len + 2 > c->run_cap) {
-        size_t cap = c->run_cap ? c->run_cap * 2 : 1024;
-        double *q = realloc(c->run, cap * sizeof *q);
-        if (!q)
-            return RW_ERROR(RW_ENOMEM, "canvas dash buffer");
-        c->run = q;
-        c->run_cap = cap;
-    }
+    RW_CHECK(RW_VEC_RESERVE(c->run, c->run_cap, *len + 2, 1024));
     c->run[(*len)++] = x;
     c->run[(*len)++] = y;
     return 0;

@@ -12,6 +12,7 @@
 #include "railwear/error.h"
 #include "railwear/png.h"
 #include "railwear/text.h"
+#include "railwear/vec.h"
 
 enum { IT_LINE, IT_ERRBAR, IT_REFLINE, IT_RECT, IT_BARS, IT_TEXT, IT_HEAT, IT_HEATRGBA, IT_LEGEND_ONLY };
 enum { AX_2D, AX_3D };
@@ -49,7 +50,8 @@ struct rw_chart_axes {
     double xlim[2], ylim[2];
     int equal, inv_y, grid;
     item *items;
-    int n_items, cap_items;
+    int n_items;
+    size_t cap_items;
     int legend_where;
     /* colour bar */
     int has_cb, cb_cmap;
@@ -74,11 +76,13 @@ struct rw_chart {
     char *title;
     double fs_tick, fs_label, fs_title;
     rw_chart_axes **axes;
-    int n_axes, cap_axes;
+    int n_axes;
+    size_t cap_axes;
     rw_canvas *cv;
     rw_font *font;
     text_job *texts;
-    int n_texts, cap_texts;
+    int n_texts;
+    size_t cap_texts;
     uint8_t *pixels;
     int rendered;
     double top_band;
@@ -258,14 +262,7 @@ int rw_chart_add_axes(rw_chart *ch, rw_chart_axes **out, double left, double top
     *out = NULL;
     if (!(width > 0 && height > 0))
         return RW_ERROR(RW_EINPUT, "panel size %g x %g (figure fractions) must be positive", width, height);
-    if (ch->n_axes == ch->cap_axes) {
-        int cap = ch->cap_axes ? 2 * ch->cap_axes : 8;
-        rw_chart_axes **p = realloc(ch->axes, sizeof *p * (size_t)cap);
-        if (!p)
-            return RW_ERROR(RW_ENOMEM, "chart panels");
-        ch->axes = p;
-        ch->cap_axes = cap;
-    }
+    RW_CHECK(RW_VEC_RESERVE(ch->axes, ch->cap_axes, (size_t)ch->n_axes + 1, 8));
     rw_chart_axes *ax = calloc(1, sizeof *ax);
     if (!ax)
         return RW_ERROR(RW_ENOMEM, "chart panel");
@@ -327,14 +324,7 @@ void rw_chart_legend(rw_chart_axes *ax, int where) { ax->legend_where = where; }
 
 static int new_item(rw_chart_axes *ax, item **out, int kind, const rw_chart_style *st)
 {
-    if (ax->n_items == ax->cap_items) {
-        int cap = ax->cap_items ? 2 * ax->cap_items : 16;
-        item *p = realloc(ax->items, sizeof *p * (size_t)cap);
-        if (!p)
-            return RW_ERROR(RW_ENOMEM, "chart items");
-        ax->items = p;
-        ax->cap_items = cap;
-    }
+    RW_CHECK(RW_VEC_RESERVE(ax->items, ax->cap_items, (size_t)ax->n_items + 1, 16));
     item *it = &ax->items[ax->n_items];
     memset(it, 0, sizeof *it);
     it->kind = kind;
@@ -644,14 +634,7 @@ static int push_text(rw_chart *ch, double x, double y, double size, int rot, int
 {
     if (!s || !*s)
         return 0;
-    if (ch->n_texts == ch->cap_texts) {
-        int cap = ch->cap_texts ? 2 * ch->cap_texts : 256;
-        text_job *p = realloc(ch->texts, sizeof *p * (size_t)cap);
-        if (!p)
-            return RW_ERROR(RW_ENOMEM, "chart text queue");
-        ch->texts = p;
-        ch->cap_texts = cap;
-    }
+    RW_CHECK(RW_VEC_RESERVE(ch->texts, ch->cap_texts, (size_t)ch->n_texts + 1, 256));
     char *d = dup_str(s);
     if (!d)
         return RW_ERROR(RW_ENOMEM, "chart text");

@@ -18,6 +18,7 @@
 #include "railwear/error.h"
 #include "railwear/fsutil.h"
 #include "railwear/json.h"
+#include "railwear/vec.h"
 
 #define SW_MAX_TASKS 1000000u
 #define SW_NAME_MAX 200
@@ -53,17 +54,9 @@ static void sb_putn(sbuf *b, const char *s, size_t n)
 {
     if (b->oom)
         return;
-    if (b->n + n + 1 > b->cap) {
-        size_t cap = b->cap ? b->cap : 64;
-        while (cap < b->n + n + 1)
-            cap *= 2;
-        char *p = realloc(b->s, cap);
-        if (!p) {
-            b->oom = 1;
-            return;
-        }
-        b->s = p;
-        b->cap = cap;
+    if (RW_VEC_RESERVE(b->s, b->cap, b->n + n + 1, 64) < 0) {
+        b->oom = 1;
+        return;
     }
     memcpy(b->s + b->n, s, n);
     b->n += n;
