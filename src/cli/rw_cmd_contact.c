@@ -383,6 +383,233 @@ static int write_maps(const char *dir, const rw_fastsim_ws *ws)
     return 0;
 }
 
+/* The contact to compute, from the options: load, materials, patch, rolling. */
+typedef struct contact_case {
+    double N;
+    rw_elastic el;
+    double a, b, A, B, delta; /* semi-axes; curvature sums and approach when from Hertz */
+    int have_hertz;
+    double mu, V;
+    rw_friction fr;
+    int falling;              /* slip-dependent friction (--A0, --B0) */
+    rw_creep_input in;
+    int is_fastsim;
+    rw_kalker_cij C;
+} contact_case;
+
+/* What the creep law gave, with the linear (Kalker) forces beside it. */
+typedef struct contact_result {
+    rw_creep_output out;
+    double Lin[3];
+    double p_max, power, Fabs;
+} contact_result;
+
+/* Normal force and elastic constants. */
+static int case_materials(contact_case *cc, const contact_opts *o)
+{
+    const int ucode = RW_EUSAGE;
+    if (!given(o, K_N))
+        return RW_ERROR(ucode, "the normal force --N is required");
+    cc->N = o->v[K_N];
+    if (!(cc->N > 0.0) || !isfinite(cc->N))
+        return RW_ERROR(ucode, "--N = %g must be a positive force in N", cc->N);
+    double nu = value_or(o, K_NU, 0.3);
+    if (given(o, K_G) && given(o, K_E))
+        return RW_ERROR(ucode, "give --E or --G, not both");
+    if (given(o, K_G)) {
+        if (rw_hertz_elastic_from_G(&cc->el, o->v[K_G], nu) < 0)
+            return recode(ucode);
+    } else {
+        double E = value_or(o, K_E, 2.1e11);
+        if (rw_hertz_elastic(&cc->el, E, nu, E, nu) < 0)
+            return recode(ucode);
+    }
+    return 0;
+}
+
+/* The patch: given semi-axes, or the Hertz ellipse of the geometry. */
+static int case_patch(contact_case *cc, const contact_opts *o)
+{
+    const int ucode = RW_EUSAGE;
+    int has_ab = given(o, K_A) || given(o, K_B);
+    int has_geo = given(o, K_R) || given(o, K_RR) || given(o, K_RW) || given(o, K_ANGLE);
+    if (has_ab && has_geo)
+        return RW_ERROR(ucode, "give either --a --b or the geometry --R --r-rail, not both");
+    if (!has_ab && !has_geo)
+        return RW_ERROR(ucode, "give the patch (--a --b) or the geometry (--R --r-rail [--r-wheel])");
+    cc->A = cc->B = cc->delta = NAN;
+    if (has_ab) {
+        if (!given(o, K_A) || !given(o, K_B))
+            return RW_ERROR(ucode, "give both semi-axes --a and --b");
+        cc->a = o->v[K_A];
+        cc->b = o->v[K_B];
+        if (!(cc->a > 0.0) || !(cc->b > 0.0) || !isfinite(cc->a) || !isfinite(cc->b))
+            return RW_ERROR(ucode, "semi-axes --a %g, --b %g must be positive lengths in m", cc->a, cc->b);
+        return 0;
+    }
+    if (!given(o, K_R) || !given(o, K_RR))
+        return RW_ERROR(ucode, "the geometry needs --R and --r-rail (and optionally --r-wheel, --angle)");
+    if (rw_hertz_curvatures(&cc->A, &cc->B, o->v[K_R], value_or(o, K_RW, INFINITY), o->v[K_RR],
+                            value_or(o, K_ANGLE, 0.0)) < 0)
+        return recode(ucode);
+    rw_hertz h;
+    RW_CHECK(rw_hertz_solve(&h, cc->N, cc->A, cc->B, cc->el.Estar));
+    cc->have_hertz = 1;
+    cc->a = h.a;
+    cc->b = h.b;
+    cc->delta = h.delta;
+    return 0;
+}
+
+/* Friction, speed, creepages and the Kalker coefficients of the patch. */
+static int case_rolling(contact_case *cc, const contact_opts *o)
+{
+    const int ucode = RW_EUSAGE;
+    cc->mu = value_or(o, K_MU, 0.3);
+    cc->V = value_or(o, K_V, 10.0);
+    if (!(cc->mu >= 0.0) || !isfinite(cc->mu))
+        return RW_ERROR(ucode, "--mu = %g must be >= 0", cc->mu);
+    if (!(cc->V > 0.0) || !isfinite(cc->V))
+        return RW_ERROR(ucode, "--V = %g must be a positive speed in m/s", cc->V);
+    cc->fr = (rw_friction)RW_FRICTION_COULOMB_INIT(cc->mu);
+    cc->falling = given(o, K_A0) || given(o, K_B0);
+    if (cc->falling) {
+        cc->fr.A0 = value_or(o, K_A0, 0.4);
+        cc->fr.B0 = value_or(o, K_B0, 0.6);
+        if (rw_friction_check(&cc->fr) < 0)
+            return recode(ucode);
+    }
+    cc->in = (rw_creep_input){cc->a, cc->b, cc->el.G, cc->el.nu, cc->N, cc->mu, value_or(o, K_XI, 0.0),
+                              value_or(o, K_ETA, 0.0), value_or(o, K_PHI, 0.0), cc->V};
+    if (!isfinite(cc->in.xi) || !isfinite(cc->in.eta) || !isfinite(cc->in.phi))
+        return RW_ERROR(ucode, "creepages --xi, --eta, --phi must be finite numbers");
+    cc->is_fastsim = strcmp(o->law, "fastsim") == 0;
+    if (o->maps && !cc->is_fastsim)
+        return RW_ERROR(ucode, "--maps needs --law fastsim");
+    if (rw_kalker_coefficients(&cc->C, cc->a / cc->b, cc->el.nu) < 0)
+        return recode(ucode);
+    return 0;
+}
+
+/* Creep forces by the chosen law (FASTSIM on ws when the law is fastsim). */
+static int solve_case(contact_result *r, const contact_case *c, const contact_opts *o, rw_fastsim_ws *ws)
+{
+    rw_creep_params par = RW_CREEP_PARAMS_INIT;
+    par.polach_kA = value_or(o, K_KA, 1.0);
+    par.polach_kS = value_or(o, K_KS, par.polach_kA < 1.0 ? par.polach_kA : 1.0);
+    par.friction = c->falling ? &c->fr : NULL;
+    par.bound = o->bound;
+    par.flex = o->flex;
+    par.ws = ws;
+    rw_kalker_forces(&r->Lin[0], &r->Lin[1], &r->Lin[2], &c->C, c->a, c->b, c->el.G, c->in.xi, c->in.eta,
+                     c->in.phi);
+    RW_CHECK(rw_creep_solve(&r->out, o->law, &c->in, &par));
+    r->p_max = (c->is_fastsim && o->bound == RW_FASTSIM_PARABOLIC) ? 2.0 * c->N / (M_PI * c->a * c->b)
+                                                                    : 3.0 * c->N / (2.0 * M_PI * c->a * c->b);
+    r->power = NAN;
+    if (c->is_fastsim) {
+        double P = 0.0;
+        for (int j = 0; j < ws->ny; j++)
+            P += ws->wear_strip[j] * ws->dy;
+        r->power = P;
+    }
+    r->Fabs = hypot(r->out.Fx, r->out.Fy);
+    return 0;
+}
+
+typedef struct json_num {
+    const char *key;
+    double v;
+} json_num;
+
+static void json_nums(rw_json *j, const json_num *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        rw_json_kv_number(j, v[i].key, v[i].v);
+}
+
+static int print_json(const contact_case *c, const contact_result *r, const contact_opts *o)
+{
+    const json_num patch[] = {{"N", c->N}, {"a", c->a}, {"b", c->b}, {"p_max", r->p_max}, {"approach", c->delta}};
+    const json_num curv[] = {{"A", c->A}, {"B", c->B}};
+    const json_num rest[] = {
+        {"E_star", c->el.Estar}, {"G", c->el.G}, {"nu", c->el.nu}, {"C11", c->C.C11}, {"C22", c->C.C22},
+        {"C23", c->C.C23}, {"C33", c->C.C33}, {"mu", c->mu}, {"V", c->V}, {"xi", c->in.xi}, {"eta", c->in.eta},
+        {"phi", c->in.phi}, {"Fx", r->out.Fx}, {"Fy", r->out.Fy}, {"Mz", r->out.Mz},
+        {"F_over_muN", c->mu * c->N > 0 ? r->Fabs / (c->mu * c->N) : NAN},
+        {"slip_fraction", r->out.slip_fraction >= 0 ? r->out.slip_fraction : NAN},
+        {"friction_power", r->power}};
+    const json_num linear[] = {{"Fx", r->Lin[0]}, {"Fy", r->Lin[1]}, {"Mz", r->Lin[2]}};
+    rw_json j;
+    rw_json_init(&j, stdout, 2);
+    rw_json_begin_object(&j);
+    rw_json_kv_string(&j, "law", o->law);
+    json_nums(&j, patch, sizeof patch / sizeof *patch);
+    if (c->have_hertz)
+        json_nums(&j, curv, 2);
+    json_nums(&j, rest, sizeof rest / sizeof *rest);
+    if (c->is_fastsim) {
+        rw_json_kv_int(&j, "nx", o->nx);
+        rw_json_kv_int(&j, "ny", o->ny);
+        rw_json_kv_string(&j, "bound", o->bound == RW_FASTSIM_ELLIPTIC ? "elliptic" : "parabolic");
+        rw_json_kv_string(&j, "flex", o->flex == RW_FASTSIM_FLEX_THREE ? "three" : "weighted");
+    }
+    rw_json_key(&j, "linear");
+    rw_json_begin_object(&j);
+    json_nums(&j, linear, 3);
+    rw_json_end_object(&j);
+    rw_json_end_object(&j);
+    return rw_json_finish(&j);
+}
+
+static void print_text(const contact_case *c, const contact_result *res, const contact_opts *o)
+{
+    /* round-off of symmetric problems shows as 1e-16: print it as zero */
+    rw_creep_output out = res->out;
+    double Lin[3] = {res->Lin[0], res->Lin[1], res->Lin[2]};
+    const double N = c->N, mu = c->mu;
+    double fs = 1e-12 * (mu * N > 0 ? mu * N : hypot(Lin[0], Lin[1]));
+    if (fabs(out.Fx) < fs)
+        out.Fx = 0.0;
+    if (fabs(out.Fy) < fs)
+        out.Fy = 0.0;
+    if (fabs(out.Mz) < fs * fmax(c->a, c->b))
+        out.Mz = 0.0;
+    for (int i = 0; i < 3; i++)
+        Lin[i] += 0.0; /* -0 -> 0 */
+    int parabolic = c->is_fastsim && o->bound == RW_FASTSIM_PARABOLIC;
+    printf("railwear contact (forces on the wheel, SI units)\n\n");
+    printf("Contact patch%s\n", c->have_hertz ? " (Hertz)" : " (given)");
+    if (c->have_hertz)
+        printf("  curvature sums A, B   %.6g, %.6g 1/m\n", c->A, c->B);
+    printf("  semi-axes a, b        %.4f mm (rolling), %.4f mm (lateral)   a/b = %.4f\n", c->a * 1e3,
+           c->b * 1e3, c->a / c->b);
+    printf("  p_max                 %.2f MPa%s\n", res->p_max * 1e-6, parabolic ? " (parabolic bound)" : "");
+    if (c->have_hertz)
+        printf("  approach              %.4f mm\n", c->delta * 1e3);
+    printf("  E*, G, nu             %.4g Pa, %.4g Pa, %.3f\n", c->el.Estar, c->el.G, c->el.nu);
+    printf("Kalker coefficients     C11 %.4f  C22 %.4f  C23 %.4f  C33 %.4f\n", c->C.C11, c->C.C22, c->C.C23,
+           c->C.C33);
+    printf("Rolling                 N %.6g N, mu %.4g%s, V %.4g m/s\n", N, mu,
+           c->falling ? " (slip-dependent)" : "", c->V);
+    printf("  creepages             xi %.6g, eta %.6g, phi %.6g 1/m\n", c->in.xi, c->in.eta, c->in.phi);
+    if (c->is_fastsim)
+        printf("Creep law               fastsim, %dx%d grid, %s bound, %s flexibilities\n", o->nx, o->ny,
+               o->bound == RW_FASTSIM_ELLIPTIC ? "elliptic" : "parabolic",
+               o->flex == RW_FASTSIM_FLEX_THREE ? "three" : "weighted");
+    else
+        printf("Creep law               %s\n", o->law);
+    printf("  Fx                    %12.6g N      (linear %.6g)\n", out.Fx, Lin[0]);
+    printf("  Fy                    %12.6g N      (linear %.6g)\n", out.Fy, Lin[1]);
+    printf("  Mz                    %12.6g N m    (linear %.6g)\n", out.Mz, Lin[2]);
+    if (mu * N > 0)
+        printf("  |F| / (mu N)          %12.4f\n", res->Fabs / (mu * N));
+    if (out.slip_fraction >= 0)
+        printf("  slip area fraction    %12.4f\n", out.slip_fraction);
+    if (c->is_fastsim)
+        printf("  friction power        %12.6g W\n", res->power);
+}
+
 static int run(int argc, char **argv)
 {
     contact_opts o;
@@ -399,201 +626,27 @@ static int run(int argc, char **argv)
         usage(stdout);
         return 0;
     }
-    int ucode = RW_EUSAGE;
-    /* materials */
-    if (!given(&o, K_N))
-        return RW_ERROR(ucode, "the normal force --N is required");
-    double N = o.v[K_N];
-    if (!(N > 0.0) || !isfinite(N))
-        return RW_ERROR(ucode, "--N = %g must be a positive force in N", N);
-    double nu = value_or(&o, K_NU, 0.3);
-    rw_elastic el;
-    if (given(&o, K_G) && given(&o, K_E))
-        return RW_ERROR(ucode, "give --E or --G, not both");
-    if (given(&o, K_G)) {
-        if (rw_hertz_elastic_from_G(&el, o.v[K_G], nu) < 0)
-            return recode(ucode);
-    } else {
-        double E = value_or(&o, K_E, 2.1e11);
-        if (rw_hertz_elastic(&el, E, nu, E, nu) < 0)
-            return recode(ucode);
-    }
-    /* patch */
-    int has_ab = given(&o, K_A) || given(&o, K_B);
-    int has_geo = given(&o, K_R) || given(&o, K_RR) || given(&o, K_RW) || given(&o, K_ANGLE);
-    if (has_ab && has_geo)
-        return RW_ERROR(ucode, "give either --a --b or the geometry --R --r-rail, not both");
-    if (!has_ab && !has_geo)
-        return RW_ERROR(ucode, "give the patch (--a --b) or the geometry (--R --r-rail [--r-wheel])");
-    double a, b, A = NAN, B = NAN, delta = NAN;
-    rw_hertz h;
-    int have_hertz = 0;
-    if (has_ab) {
-        if (!given(&o, K_A) || !given(&o, K_B))
-            return RW_ERROR(ucode, "give both semi-axes --a and --b");
-        a = o.v[K_A];
-        b = o.v[K_B];
-        if (!(a > 0.0) || !(b > 0.0) || !isfinite(a) || !isfinite(b))
-            return RW_ERROR(ucode, "semi-axes --a %g, --b %g must be positive lengths in m", a, b);
-    } else {
-        if (!given(&o, K_R) || !given(&o, K_RR))
-            return RW_ERROR(ucode, "the geometry needs --R and --r-rail (and optionally --r-wheel, --angle)");
-        if (rw_hertz_curvatures(&A, &B, o.v[K_R], value_or(&o, K_RW, INFINITY), o.v[K_RR],
-                                value_or(&o, K_ANGLE, 0.0)) < 0)
-            return recode(ucode);
-        RW_CHECK(rw_hertz_solve(&h, N, A, B, el.Estar));
-        have_hertz = 1;
-        a = h.a;
-        b = h.b;
-        delta = h.delta;
-    }
-    double mu = value_or(&o, K_MU, 0.3), V = value_or(&o, K_V, 10.0);
-    if (!(mu >= 0.0) || !isfinite(mu))
-        return RW_ERROR(ucode, "--mu = %g must be >= 0", mu);
-    if (!(V > 0.0) || !isfinite(V))
-        return RW_ERROR(ucode, "--V = %g must be a positive speed in m/s", V);
-    rw_friction fr = RW_FRICTION_COULOMB_INIT(mu);
-    int falling = given(&o, K_A0) || given(&o, K_B0);
-    if (falling) {
-        fr.A0 = value_or(&o, K_A0, 0.4);
-        fr.B0 = value_or(&o, K_B0, 0.6);
-        if (rw_friction_check(&fr) < 0)
-            return recode(ucode);
-    }
-    rw_creep_input in = { a, b, el.G, el.nu, N, mu, value_or(&o, K_XI, 0.0), value_or(&o, K_ETA, 0.0),
-                          value_or(&o, K_PHI, 0.0), V };
-    if (!isfinite(in.xi) || !isfinite(in.eta) || !isfinite(in.phi))
-        return RW_ERROR(ucode, "creepages --xi, --eta, --phi must be finite numbers");
-    int is_fastsim = strcmp(o.law, "fastsim") == 0;
-    if (o.maps && !is_fastsim)
-        return RW_ERROR(ucode, "--maps needs --law fastsim");
-    rw_kalker_cij C;
-    if (rw_kalker_coefficients(&C, a / b, el.nu) < 0)
-        return recode(ucode);
-
-    rw_creep_params par = RW_CREEP_PARAMS_INIT;
-    par.polach_kA = value_or(&o, K_KA, 1.0);
-    par.polach_kS = value_or(&o, K_KS, par.polach_kA < 1.0 ? par.polach_kA : 1.0);
-    par.friction = falling ? &fr : NULL;
-    par.bound = o.bound;
-    par.flex = o.flex;
+    contact_case c;
+    memset(&c, 0, sizeof c);
+    RW_CHECK(case_materials(&c, &o));
+    RW_CHECK(case_patch(&c, &o));
+    RW_CHECK(case_rolling(&c, &o));
     rw_fastsim_ws *ws = NULL;
+    if (c.is_fastsim && !(ws = rw_fastsim_ws_new(o.nx, o.ny)))
+        return rw_error_code();
+    contact_result r;
     int rc = 0;
-    if (is_fastsim) {
-        ws = rw_fastsim_ws_new(o.nx, o.ny);
-        if (!ws)
-            return rw_error_code();
-        par.ws = ws;
-    }
-    rw_creep_output out;
-    double Lin[3];
-    rw_kalker_forces(&Lin[0], &Lin[1], &Lin[2], &C, a, b, el.G, in.xi, in.eta, in.phi);
-    RW_TRY(rw_creep_solve(&out, o.law, &in, &par));
-    double p_max = (is_fastsim && o.bound == RW_FASTSIM_PARABOLIC) ? 2.0 * N / (M_PI * a * b)
-                                                                   : 3.0 * N / (2.0 * M_PI * a * b);
-    double power = NAN;
-    if (is_fastsim) {
-        double P = 0.0;
-        for (int j = 0; j < ws->ny; j++)
-            P += ws->wear_strip[j] * ws->dy;
-        power = P;
-    }
-    double Fabs = hypot(out.Fx, out.Fy);
-    if (o.json) {
-        rw_json j;
-        rw_json_init(&j, stdout, 2);
-        rw_json_begin_object(&j);
-        rw_json_kv_string(&j, "law", o.law);
-        rw_json_kv_number(&j, "N", N);
-        rw_json_kv_number(&j, "a", a);
-        rw_json_kv_number(&j, "b", b);
-        rw_json_kv_number(&j, "p_max", p_max);
-        rw_json_kv_number(&j, "approach", delta);
-        if (have_hertz) {
-            rw_json_kv_number(&j, "A", A);
-            rw_json_kv_number(&j, "B", B);
-        }
-        rw_json_kv_number(&j, "E_star", el.Estar);
-        rw_json_kv_number(&j, "G", el.G);
-        rw_json_kv_number(&j, "nu", el.nu);
-        rw_json_kv_number(&j, "C11", C.C11);
-        rw_json_kv_number(&j, "C22", C.C22);
-        rw_json_kv_number(&j, "C23", C.C23);
-        rw_json_kv_number(&j, "C33", C.C33);
-        rw_json_kv_number(&j, "mu", mu);
-        rw_json_kv_number(&j, "V", V);
-        rw_json_kv_number(&j, "xi", in.xi);
-        rw_json_kv_number(&j, "eta", in.eta);
-        rw_json_kv_number(&j, "phi", in.phi);
-        rw_json_kv_number(&j, "Fx", out.Fx);
-        rw_json_kv_number(&j, "Fy", out.Fy);
-        rw_json_kv_number(&j, "Mz", out.Mz);
-        rw_json_kv_number(&j, "F_over_muN", mu * N > 0 ? Fabs / (mu * N) : NAN);
-        rw_json_kv_number(&j, "slip_fraction", out.slip_fraction >= 0 ? out.slip_fraction : NAN);
-        rw_json_kv_number(&j, "friction_power", power);
-        if (is_fastsim) {
-            rw_json_kv_int(&j, "nx", o.nx);
-            rw_json_kv_int(&j, "ny", o.ny);
-            rw_json_kv_string(&j, "bound", o.bound == RW_FASTSIM_ELLIPTIC ? "elliptic" : "parabolic");
-            rw_json_kv_string(&j, "flex", o.flex == RW_FASTSIM_FLEX_THREE ? "three" : "weighted");
-        }
-        rw_json_key(&j, "linear");
-        rw_json_begin_object(&j);
-        rw_json_kv_number(&j, "Fx", Lin[0]);
-        rw_json_kv_number(&j, "Fy", Lin[1]);
-        rw_json_kv_number(&j, "Mz", Lin[2]);
-        rw_json_end_object(&j);
-        rw_json_end_object(&j);
-        RW_TRY(rw_json_finish(&j));
-    } else {
-        /* round-off of symmetric problems shows as 1e-16: print it as zero */
-        double fs = 1e-12 * (mu * N > 0 ? mu * N : hypot(Lin[0], Lin[1]));
-        if (fabs(out.Fx) < fs)
-            out.Fx = 0.0;
-        if (fabs(out.Fy) < fs)
-            out.Fy = 0.0;
-        if (fabs(out.Mz) < fs * fmax(a, b))
-            out.Mz = 0.0;
-        for (int i = 0; i < 3; i++)
-            Lin[i] += 0.0; /* -0 -> 0 */
-        printf("railwear contact (forces on the wheel, SI units)\n\n");
-        printf("Contact patch%s\n", have_hertz ? " (Hertz)" : " (given)");
-        if (have_hertz)
-            printf("  curvature sums A, B   %.6g, %.6g 1/m\n", A, B);
-        printf("  semi-axes a, b        %.4f mm (rolling), %.4f mm (lateral)   a/b = %.4f\n",
-               a * 1e3, b * 1e3, a / b);
-        printf("  p_max                 %.2f MPa%s\n", p_max * 1e-6,
-               is_fastsim && o.bound == RW_FASTSIM_PARABOLIC ? " (parabolic bound)" : "");
-        if (have_hertz)
-            printf("  approach              %.4f mm\n", delta * 1e3);
-        printf("  E*, G, nu             %.4g Pa, %.4g Pa, %.3f\n", el.Estar, el.G, el.nu);
-        printf("Kalker coefficients     C11 %.4f  C22 %.4f  C23 %.4f  C33 %.4f\n", C.C11, C.C22,
-               C.C23, C.C33);
-        printf("Rolling                 N %.6g N, mu %.4g%s, V %.4g m/s\n", N, mu,
-               falling ? " (slip-dependent)" : "", V);
-        printf("  creepages             xi %.6g, eta %.6g, phi %.6g 1/m\n", in.xi, in.eta, in.phi);
-        if (is_fastsim)
-            printf("Creep law               fastsim, %dx%d grid, %s bound, %s flexibilities\n", o.nx,
-                   o.ny, o.bound == RW_FASTSIM_ELLIPTIC ? "elliptic" : "parabolic",
-                   o.flex == RW_FASTSIM_FLEX_THREE ? "three" : "weighted");
-        else
-            printf("Creep law               %s\n", o.law);
-        printf("  Fx                    %12.6g N      (linear %.6g)\n", out.Fx, Lin[0]);
-        printf("  Fy                    %12.6g N      (linear %.6g)\n", out.Fy, Lin[1]);
-        printf("  Mz                    %12.6g N m    (linear %.6g)\n", out.Mz, Lin[2]);
-        if (mu * N > 0)
-            printf("  |F| / (mu N)          %12.4f\n", Fabs / (mu * N));
-        if (out.slip_fraction >= 0)
-            printf("  slip area fraction    %12.4f\n", out.slip_fraction);
-        if (is_fastsim)
-            printf("  friction power        %12.6g W\n", power);
-    }
+    RW_TRY(solve_case(&r, &c, &o, ws));
+    if (o.json)
+        RW_TRY(print_json(&c, &r, &o));
+    else
+        print_text(&c, &r, &o);
     if (o.maps) {
         char sub[160];
         snprintf(sub, sizeof sub, "N = %.3g kN, a = %.2f mm, b = %.2f mm, \u03be = %.3g, \u03b7 = %.3g, \u03c6 = %.3g 1/m",
-                 N / 1e3, a * 1e3, b * 1e3, in.xi, in.eta, in.phi);
+                 c.N / 1e3, c.a * 1e3, c.b * 1e3, c.in.xi, c.in.eta, c.in.phi);
         RW_TRY(write_maps(o.maps, ws));
-        RW_TRY(write_maps_png(o.maps, ws, a, b, mu, sub));
+        RW_TRY(write_maps_png(o.maps, ws, c.a, c.b, c.mu, sub));
     }
 cleanup:
     rw_fastsim_ws_free(ws);

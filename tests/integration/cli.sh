@@ -120,6 +120,16 @@ has "contact patches" "p_max"
 check "contact patches --json" 0 "$rw" contact $prof --y 7 --yaw 16.8 --json --maps "$tmp/kp"
 has "contact patches --json" '"p_max_MPa"'
 has "contact patches --json" '"load_share"'
+# the approach solved for each wheel carries its load: sum of N cos(angle) = load_N
+python3 - "$tmp/out" <<'PY' || { echo "FAIL contact patches --json: wheel loads not carried"; fails=$((fails + 1)); }
+import json, math, sys
+t = open(sys.argv[1]).read()
+r = json.loads(t[t.index("{"):])
+for side in ("left", "right"):
+    w = r[side]
+    q = sum(p["N"] * math.cos(p["contact_angle_rad"]) for p in w["points"])
+    assert abs(q - w["load_N"]) <= 1e-6 * w["load_N"], (side, q, w["load_N"])
+PY
 if ! head -c 8 "$tmp/kp/contact_patches.png" 2>/dev/null | od -An -tx1 | grep -q "89 50 4e 47"; then
     echo "FAIL contact patches --maps: no PNG"; fails=$((fails + 1))
 fi
