@@ -1803,6 +1803,85 @@ static int write_outputs(const rw_diagnose_result *out, const rw_diagnose_option
     return rw_atomic_commit(&f);
 }
 
+/* The search over the case c, with the model spec of the options. */
+static search *search_new(const rw_diagnose_options *opt, const rw_case *c, const rw_measured *m_all,
+                          const char *wheel)
+{
+    search *S = calloc(1, sizeof *S);
+    if (!S) {
+        RW_ERROR(RW_ENOMEM, "out of memory");
+        return NULL;
+    }
+    S->opt = opt;
+    S->c = c;
+    S->sigma = opt->noise > 0 ? opt->noise : 0.0;
+    S->spec = (rw_model_spec){.config_path = opt->config_path, .overrides = opt->overrides,
+                              .n_overrides = opt->n_overrides, .wheel = wheel, .rail_step = opt->rail_step,
+                              .threads = opt->threads, .cache_dir = opt->cache_dir,
+                              .until_km = m_all->n ? m_all->mileage_km[m_all->n - 1] : 0,
+                              .max_wheel_steps = opt->max_wheel_steps > 0 ? opt->max_wheel_steps : 40};
+    return S;
+}
+
+/* The base model, as far as the measurements reach: its gap, the measured values it
+ * reaches (*m), their evaluation, and the score to beat. */
+static int base_stage(search *S, rw_diagnose_result *out, rw_measured *m, const rw_measured *m_all,
+                      rw_model_series *base, const set_eval **base_ev)
+{
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/runs/00_base", S->opt->out_dir);
+    rw_log_info("diagnose: base model run to %.0f km", S->spec.until_km);
+    RW_CHECK(rw_diagnose_model_run(base, &S->spec, NULL, dir));
+    S->runs++;
+    RW_CHECK(rw_diagnose_gap(&out->gap_before, m_all, base));
+    if (out->gap_before.n_beyond > 0)
+        rw_log_warn("diagnose: the model reaches %.0f km of the measured %.0f km (the cap of %d wheel steps, "
+                    "--max-wheel-steps): %zu measured value(s) beyond it are not compared",
+                    out->gap_before.model_end_km, S->spec.until_km, S->spec.max_wheel_steps,
+                    out->gap_before.n_beyond);
+    RW_CHECK(measured_within(m, m_all, out->gap_before.model_end_km));
+    if (m->n == 0 || !(m->mileage_km[m->n - 1] > 0)) {
+        /* only the new wheel compared: a difference of profiles, not of wear */
+        size_t first = m->n;
+        return RW_ERROR(RW_EINPUT, "%s: the model ran to %.0f km (the cap of %d wheel steps, --max-wheel-steps), "
+                        "short of the first measurement after new at %.0f km: no worn value to compare",
+                        m_all->name, out->gap_before.model_end_km, S->spec.max_wheel_steps,
+                        first < m_all->n ? m_all->mileage_km[first] : S->spec.until_km);
+    }
+    S->m = m;
+    S->n = out->gap_before.n;
+    RW_CHECK(memo_store(S, NULL, base, base_ev));
+    out->n_points = S->n;
+    out->noise_given = S->opt->noise > 0;
+    out->noise = S->opt->noise;
+    out->threshold = S->opt->threshold;
+    out->aicc_before = rw_diagnose_aicc(out->gap_before.rss, S->n, 0, S->sigma);
+    rw_diagnose_signature(&out->sig_before, &out->gap_before);
+    if (!isfinite(out->aicc_before))
+        return RW_ERROR(RW_EINPUT, "%s: %zu measured values are too few to fit and score an effect", m->name, S->n);
+    return 0;
+}
+
+/* diagnose.png: measured against the model before and after the named effects (a
+ * figure that fails is a warning, not an error). */
+static void diagnose_figure(rw_diagnose_result *out, const rw_diagnose_options *opt, const rw_measured *m_all,
+                            const rw_model_series *base, const rw_model_series *after)
+{
+    snprintf(out->figure_path, sizeof out->figure_path, "%s/diagnose.png", opt->out_dir);
+    char title[512], names[160];
+    size_t len = 0;
+    names[0] = '\0';
+    for (size_t k = 0; k < out->named.n && len < sizeof names; k++)
+        len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", k ? " + " : "", out->named.e[k]->name);
+    snprintf(title, sizeof title, "%s: measured vs model before and after %s", out->case_name,
+             out->named.n ? names : "(no effect named)");
+    int frc = write_figure(out->figure_path, m_all, &out->gap_before, base, out->named.n ? after : NULL, title);
+    if (frc < 0) {
+        rw_log_warn("diagnose: figure: %s", rw_error_message());
+        out->figure_path[0] = '\0';
+    }
+}
+
 int rw_diagnose_run(rw_diagnose_result *out, const rw_diagnose_options *opt)
 {
     rw_measured m_all, m;
@@ -1827,56 +1906,12 @@ int rw_diagnose_run(rw_diagnose_result *out, const rw_diagnose_options *opt)
     RW_TRY(rw_mkdir_p(opt->out_dir));
     snprintf(out->case_name, sizeof out->case_name, "%s", c.name ? c.name : opt->config_path);
     snprintf(out->wheel, sizeof out->wheel, "%s", opt->wheel ? opt->wheel : c.campaign.report_wheel);
-    S = calloc(1, sizeof *S);
-    if (!S) {
-        rc = RW_ERROR(RW_ENOMEM, "out of memory");
+    if (!(S = search_new(opt, &c, &m_all, out->wheel))) {
+        rc = RW_ENOMEM;
         goto cleanup;
     }
-    S->opt = opt;
-    S->c = &c;
-    S->sigma = opt->noise > 0 ? opt->noise : 0.0;
-    S->spec = (rw_model_spec){.config_path = opt->config_path, .overrides = opt->overrides,
-                              .n_overrides = opt->n_overrides, .wheel = out->wheel, .rail_step = opt->rail_step,
-                              .threads = opt->threads, .cache_dir = opt->cache_dir,
-                              .until_km = m_all.n ? m_all.mileage_km[m_all.n - 1] : 0,
-                              .max_wheel_steps = opt->max_wheel_steps > 0 ? opt->max_wheel_steps : 40};
-
-    /* the base model, as far as the measurements reach */
-    char dir[4096];
-    snprintf(dir, sizeof dir, "%s/runs/00_base", opt->out_dir);
-    rw_log_info("diagnose: base model run to %.0f km", S->spec.until_km);
-    RW_TRY(rw_diagnose_model_run(&base, &S->spec, NULL, dir));
-    S->runs++;
-    RW_TRY(rw_diagnose_gap(&out->gap_before, &m_all, &base));
-    if (out->gap_before.n_beyond > 0)
-        rw_log_warn("diagnose: the model reaches %.0f km of the measured %.0f km (the cap of %d wheel steps, "
-                    "--max-wheel-steps): %zu measured value(s) beyond it are not compared",
-                    out->gap_before.model_end_km, S->spec.until_km, S->spec.max_wheel_steps,
-                    out->gap_before.n_beyond);
-    RW_TRY(measured_within(&m, &m_all, out->gap_before.model_end_km));
-    if (m.n == 0 || !(m.mileage_km[m.n - 1] > 0)) {
-        /* only the new wheel compared: a difference of profiles, not of wear */
-        size_t first = m.n;
-        rc = RW_ERROR(RW_EINPUT, "%s: the model ran to %.0f km (the cap of %d wheel steps, --max-wheel-steps), short "
-                      "of the first measurement after new at %.0f km: no worn value to compare", m_all.name,
-                      out->gap_before.model_end_km, S->spec.max_wheel_steps,
-                      first < m_all.n ? m_all.mileage_km[first] : S->spec.until_km);
-        goto cleanup;
-    }
-    S->m = &m;
-    S->n = out->gap_before.n;
     const set_eval *base_ev;
-    RW_TRY(memo_store(S, NULL, &base, &base_ev));
-    out->n_points = S->n;
-    out->noise_given = opt->noise > 0;
-    out->noise = opt->noise;
-    out->threshold = opt->threshold;
-    out->aicc_before = rw_diagnose_aicc(out->gap_before.rss, S->n, 0, S->sigma);
-    rw_diagnose_signature(&out->sig_before, &out->gap_before);
-    if (!isfinite(out->aicc_before)) {
-        rc = RW_ERROR(RW_EINPUT, "%s: %zu measured values are too few to fit and score an effect", m.name, S->n);
-        goto cleanup;
-    }
+    RW_TRY(base_stage(S, out, &m, &m_all, &base, &base_ev));
 
     size_t ne = rw_effects_count();
     out->ncand = ne > RW_DIAGNOSE_MAX_CAND ? RW_DIAGNOSE_MAX_CAND : ne;
@@ -1896,22 +1931,7 @@ int rw_diagnose_run(rw_diagnose_result *out, const rw_diagnose_options *opt)
         snprintf(out->stop_reason, sizeof out->stop_reason, "no candidate earns its parameter");
     }
     rw_diagnose_signature(&out->sig_after, &out->gap_after);
-    snprintf(out->figure_path, sizeof out->figure_path, "%s/diagnose.png", opt->out_dir);
-    {
-        char title[512], names[160];
-        size_t len = 0;
-        names[0] = '\0';
-        for (size_t k = 0; k < out->named.n && len < sizeof names; k++)
-            len += (size_t)snprintf(names + len, sizeof names - len, "%s%s", k ? " + " : "", out->named.e[k]->name);
-        snprintf(title, sizeof title, "%s: measured vs model before and after %s", out->case_name,
-                 out->named.n ? names : "(no effect named)");
-        int frc = write_figure(out->figure_path, &m_all, &out->gap_before, &base, out->named.n ? &after : NULL,
-                               title);
-        if (frc < 0) {
-            rw_log_warn("diagnose: figure: %s", rw_error_message());
-            out->figure_path[0] = '\0';
-        }
-    }
+    diagnose_figure(out, opt, &m_all, &base, &after);
     out->runs = S->runs;
     out->wall_s = rw_wall_time() - t0;
     RW_TRY(write_outputs(out, opt, &m_all));
