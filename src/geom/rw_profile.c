@@ -1149,281 +1149,306 @@ int rw_profile_load(rw_profile **out, const char *path, rw_profile_kind kind)
     return rw_profile_load_opts(out, path, &o);
 }
 
-int rw_profile_load_opts(rw_profile **out, const char *path, const rw_profile_read_opts *opts)
+/* A profile file being read: its format, what its header and comments said, its points. */
+typedef struct prof_reader {
+    const char *path;
+    int lineno, fmt, simpack, miniprof, in_points, seen_points, file_kind;
+    int mp_x, mp_y, has_ref; /* MiniProf columns; a reference point given */
+    double inner, ref_y, ref_z;
+    char name[RW_PROFILE_NAME_MAX];
+    simpack_hdr h;
+    pt_buf b;
+} prof_reader;
+
+/* The format from the options or the file name (auto: also from the first lines). */
+static int reader_init(prof_reader *r, const char *path, int fmt)
 {
-    int rc = 0, lineno = 0, simpack = 0, in_points = 0, seen_points = 0, file_kind = 0;
-    int fmt = opts->format, miniprof = 0, mp_x = 0, mp_y = 1, has_ref = 0;
-    rw_profile_kind kind = opts->kind;
-    double inner = NAN, ref_y = 0, ref_z = 0;
-    char name[RW_PROFILE_NAME_MAX] = "";
-    char line[4096];
-    pt_buf b = {0};
-    FILE *f = NULL;
-    simpack_hdr h = {1000.0, 1.0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, -1};
-    *out = NULL;
+    memset(r, 0, sizeof *r);
+    r->path = path;
+    r->mp_y = 1;
+    r->inner = NAN;
+    r->h = (simpack_hdr){1000.0, 1.0, 0, 0, 0, 0, 1, 0, 1, 0, 0, 0, 0, -1};
     if (fmt < RW_PROFILE_FORMAT_AUTO || fmt > RW_PROFILE_FORMAT_MINIPROF)
         return RW_ERROR(RW_EINPUT, "%s: unknown profile format %d", path, fmt);
     if (fmt == RW_PROFILE_FORMAT_AUTO)
         fmt = ext_is(path, ".prw", ".prr") ? RW_PROFILE_FORMAT_SIMPACK
               : ext_is(path, ".whl", ".ban") ? RW_PROFILE_FORMAT_MINIPROF : RW_PROFILE_FORMAT_AUTO;
-    simpack = fmt == RW_PROFILE_FORMAT_SIMPACK;
-    miniprof = fmt == RW_PROFILE_FORMAT_MINIPROF;
-    if (miniprof && ext_is(path, ".whl", ".whl"))
-        file_kind = RW_PROFILE_WHEEL;
-    else if (miniprof && ext_is(path, ".ban", ".ban"))
-        file_kind = RW_PROFILE_RAIL;
-    f = fopen(path, "r");
-    if (!f)
-        return RW_ERROR(RW_EIO, "%s: cannot open: %s", path, strerror(errno));
+    r->fmt = fmt;
+    r->simpack = fmt == RW_PROFILE_FORMAT_SIMPACK;
+    r->miniprof = fmt == RW_PROFILE_FORMAT_MINIPROF;
+    if (r->miniprof && ext_is(path, ".whl", ".whl"))
+        r->file_kind = RW_PROFILE_WHEEL;
+    else if (r->miniprof && ext_is(path, ".ban", ".ban"))
+        r->file_kind = RW_PROFILE_RAIL;
+    return 0;
+}
+
+/* A MiniProf line (comment already handled): ColumnDef, a section, or a point. */
+static int miniprof_line(prof_reader *r, char *t)
+{
+    /* comments start at '"', '!', '%' or '#'; "[Section]" lines and empty ones carry nothing */
+    t[strcspn(t, "\"!%#")] = '\0';
+    t = trim(t);
+    if (*t == '\0' || *t == '[')
+        return 0;
+    char *eq = strchr(t, '=');
+    if (eq) {
+        *eq = '\0';
+        char *key = trim(t), *val = trim(eq + 1);
+        if (!strcasecmp(key, "ColumnDef") && parse_columndef(val, &r->mp_x, &r->mp_y) < 0)
+            return RW_ERROR(RW_EINPUT, "%s:%d: ColumnDef '%.40s' must name the columns X and Y (at most 8)", r->path,
+                            r->lineno, val);
+        return 0;
+    }
+    double y, z;
+    int pr = parse_miniprof(t, r->mp_x, r->mp_y, &y, &z);
+    if (pr)
+        return RW_ERROR(RW_EINPUT, "%s:%d: %s", r->path, r->lineno,
+                        pr == 2 ? bad_text(BAD_NAN) : "expected the numbers of ColumnDef (X lateral, Y vertical, mm)");
+    return pt_push(&r->b, y, z, r->lineno);
+}
+
+/* A SIMPACK line outside the point block: "key = value" of the header, or point.begin. */
+static void simpack_header_line(prof_reader *r, char *t)
+{
+    if (!strncmp(t, "point.begin", 11)) {
+        r->in_points = 1;
+        r->seen_points = 1;
+        return;
+    }
+    char *eq = strchr(t, '=');
+    if (!eq)
+        return;
+    *eq = '\0';
+    char *key = trim(t), *val = trim(eq + 1);
+    char *end;
+    double v = strtod(val, &end);
+    if (!strcmp(key, "type") && r->h.type == -1 && !r->seen_points)
+        /* the first "type" is the header's profile type; out-of-range values
+         * (no valid int) mean neither wheel nor rail */
+        r->h.type = (v > -1e9 && v < 1e9) ? (int)v : -2;
+    else if (end != val)
+        simpack_key(&r->h, key, v);
+}
+
+/* One trimmed line of the file. */
+static int read_line(prof_reader *r, char *t)
+{
+    if (r->fmt == RW_PROFILE_FORMAT_AUTO && !r->simpack && !r->miniprof && r->b.n == 0) {
+        if (!strncmp(t, "point.begin", 11))
+            r->simpack = 1;
+        else if (!strncasecmp(t, "ColumnDef", 9) || !strncasecmp(t, "XYPoints", 8))
+            r->miniprof = 1; /* MiniProf keys (CONTACT reads this form too) */
+    }
+    if (*t == '#' || *t == '!') {
+        parse_meta(t, &r->file_kind, r->name, sizeof r->name, &r->inner);
+        if (!r->simpack && !r->miniprof)
+            r->has_ref |= parse_refpoint(t, &r->ref_y, &r->ref_z);
+        return 0;
+    }
+    if (r->miniprof)
+        return miniprof_line(r, t);
+    strip_comment(t);
+    t = trim(t);
+    if (*t == '\0')
+        return 0;
+    if (r->simpack && !r->in_points) {
+        simpack_header_line(r, t);
+        return 0;
+    }
+    if (r->simpack && !strncmp(t, "point.end", 9)) {
+        r->in_points = 0;
+        return 0;
+    }
+    double y, z;
+    int pr = parse_pair(t, &y, &z);
+    if (pr == 1 && !r->simpack && r->b.n == 0) {
+        /* text before the first pair is a header ("y_mm;z_mm", "Profile S1002") */
+        r->has_ref |= parse_refpoint(t, &r->ref_y, &r->ref_z);
+        return 0;
+    }
+    if (pr == 1)
+        return RW_ERROR(RW_EINPUT, "%s:%d: expected two numbers \"y z\" (mm), got \"%.40s\"", r->path, r->lineno, t);
+    if (pr == 2)
+        return RW_ERROR(RW_EINPUT, "%s:%d: %s", r->path, r->lineno, bad_text(BAD_NAN));
+    return pt_push(&r->b, y, z, r->lineno);
+}
+
+/* Every line of f, then what the whole file must hold. */
+static int read_lines(prof_reader *r, FILE *f)
+{
+    char line[4096];
     while (fgets(line, sizeof line, f)) {
-        lineno++;
+        r->lineno++;
         if (!strchr(line, '\n') && !feof(f)) {
             /* fgets stops only at a newline: a shorter string means a NUL byte */
             if (strlen(line) < sizeof line - 1)
-                rc = RW_ERROR(RW_EINPUT, "%s:%d: NUL byte (binary data, not a profile file)", path, lineno);
-            else
-                rc = RW_ERROR(RW_EINPUT, "%s:%d: line too long", path, lineno);
-            goto cleanup;
+                return RW_ERROR(RW_EINPUT, "%s:%d: NUL byte (binary data, not a profile file)", r->path, r->lineno);
+            return RW_ERROR(RW_EINPUT, "%s:%d: line too long", r->path, r->lineno);
         }
-        char *t = trim(line);
-        if (fmt == RW_PROFILE_FORMAT_AUTO && !simpack && !miniprof && b.n == 0) {
-            if (!strncmp(t, "point.begin", 11))
-                simpack = 1;
-            else if (!strncasecmp(t, "ColumnDef", 9) || !strncasecmp(t, "XYPoints", 8))
-                miniprof = 1; /* MiniProf keys (CONTACT reads this form too) */
-        }
-        if (*t == '#' || *t == '!') {
-            parse_meta(t, &file_kind, name, sizeof name, &inner);
-            if (!simpack && !miniprof)
-                has_ref |= parse_refpoint(t, &ref_y, &ref_z);
-            continue;
-        }
-        if (miniprof) {
-            /* comments start at '"', '!', '%' or '#'; "[Section]" lines and empty ones carry nothing */
-            t[strcspn(t, "\"!%#")] = '\0';
-            t = trim(t);
-            if (*t == '\0' || *t == '[')
-                continue;
-            char *eq = strchr(t, '=');
-            if (eq) {
-                *eq = '\0';
-                char *key = trim(t), *val = trim(eq + 1);
-                if (!strcasecmp(key, "ColumnDef") && parse_columndef(val, &mp_x, &mp_y) < 0) {
-                    rc = RW_ERROR(RW_EINPUT, "%s:%d: ColumnDef '%.40s' must name the columns X and Y (at most 8)",
-                                  path, lineno, val);
-                    goto cleanup;
-                }
-                continue;
-            }
-            double y, z;
-            int pr = parse_miniprof(t, mp_x, mp_y, &y, &z);
-            if (pr) {
-                rc = RW_ERROR(RW_EINPUT, "%s:%d: %s", path, lineno,
-                              pr == 2 ? bad_text(BAD_NAN) : "expected the numbers of ColumnDef (X lateral, Y vertical, mm)");
-                goto cleanup;
-            }
-            RW_TRY(pt_push(&b, y, z, lineno));
-            continue;
-        }
-        strip_comment(t);
-        t = trim(t);
-        if (*t == '\0')
-            continue;
-        if (simpack && !in_points) {
-            if (!strncmp(t, "point.begin", 11)) {
-                in_points = 1;
-                seen_points = 1;
-                continue;
-            }
-            char *eq = strchr(t, '=');
-            if (eq) {
-                *eq = '\0';
-                char *key = trim(t), *val = trim(eq + 1);
-                char *end;
-                double v = strtod(val, &end);
-                if (!strcmp(key, "type") && h.type == -1 && !seen_points)
-                    /* the first "type" is the header's profile type; out-of-range values
-                     * (no valid int) mean neither wheel nor rail */
-                    h.type = (v > -1e9 && v < 1e9) ? (int)v : -2;
-                else if (end != val)
-                    simpack_key(&h, key, v);
-            }
-            continue;
-        }
-        if (simpack && in_points && !strncmp(t, "point.end", 9)) {
-            in_points = 0;
-            continue;
-        }
-        if (simpack && !in_points)
-            continue;
-        double y, z;
-        int pr = parse_pair(t, &y, &z);
-        if (pr == 1 && !simpack && b.n == 0) {
-            /* text before the first pair is a header ("y_mm;z_mm", "Profile S1002") */
-            has_ref |= parse_refpoint(t, &ref_y, &ref_z);
-            continue;
-        }
-        if (pr == 1) {
-            rc = RW_ERROR(RW_EINPUT, "%s:%d: expected two numbers \"y z\" (mm), got \"%.40s\"",
-                          path, lineno, t);
-            goto cleanup;
-        }
-        if (pr == 2) {
-            rc = RW_ERROR(RW_EINPUT, "%s:%d: %s", path, lineno, bad_text(BAD_NAN));
-            goto cleanup;
-        }
-        RW_TRY(pt_push(&b, y, z, lineno));
+        RW_CHECK(read_line(r, trim(line)));
     }
-    if (ferror(f)) {
-        rc = RW_ERROR(RW_EIO, "%s: read error", path);
-        goto cleanup;
-    }
-    if (simpack && !seen_points) {
-        rc = RW_ERROR(RW_EINPUT, "%s: SIMPACK profile without a point.begin ... point.end block", path);
-        goto cleanup;
-    }
-    if (simpack && in_points) {
-        rc = RW_ERROR(RW_EINPUT, "%s:%d: point.begin without point.end", path, lineno);
-        goto cleanup;
-    }
-    if (!simpack && !miniprof && b.n == 0 && lineno > 0 && rc == 0) {
-        rc = RW_ERROR(RW_EINPUT, "%s: no \"y z\" pair found (%d lines of header or comments)", path, lineno);
-        goto cleanup;
-    }
-    if (simpack) {
-        if (h.type == 0)
+    if (ferror(f))
+        return RW_ERROR(RW_EIO, "%s: read error", r->path);
+    if (r->simpack && !r->seen_points)
+        return RW_ERROR(RW_EINPUT, "%s: SIMPACK profile without a point.begin ... point.end block", r->path);
+    if (r->simpack && r->in_points)
+        return RW_ERROR(RW_EINPUT, "%s:%d: point.begin without point.end", r->path, r->lineno);
+    if (!r->simpack && !r->miniprof && r->b.n == 0 && r->lineno > 0)
+        return RW_ERROR(RW_EINPUT, "%s: no \"y z\" pair found (%d lines of header or comments)", r->path, r->lineno);
+    return 0;
+}
+
+/* The kind asked for (auto: the file's), checked against what the file says. */
+static int reader_kind(const prof_reader *r, rw_profile_kind *kind)
+{
+    int file_kind = r->file_kind;
+    if (r->simpack) {
+        if (r->h.type == 0)
             file_kind = RW_PROFILE_RAIL;
-        else if (h.type == 1)
+        else if (r->h.type == 1)
             file_kind = RW_PROFILE_WHEEL;
     }
-    if (kind == RW_PROFILE_AUTO) {
-        if (!file_kind) {
-            rc = RW_ERROR(RW_EINPUT, "%s: cannot tell whether this is a wheel or a rail profile "
-                          "(give the kind, or a '# railwear-profile kind=...' line)", path);
-            goto cleanup;
-        }
-        kind = (rw_profile_kind)file_kind;
-    } else if (file_kind && file_kind != (int)kind) {
-        rc = RW_ERROR(RW_EINPUT, "%s: file says %s profile, %s expected", path,
-                      file_kind == RW_PROFILE_WHEEL ? "wheel" : "rail",
-                      kind == RW_PROFILE_WHEEL ? "wheel" : "rail");
-        goto cleanup;
+    if (*kind == RW_PROFILE_AUTO) {
+        if (!file_kind)
+            return RW_ERROR(RW_EINPUT, "%s: cannot tell whether this is a wheel or a rail profile "
+                            "(give the kind, or a '# railwear-profile kind=...' line)", r->path);
+        *kind = (rw_profile_kind)file_kind;
+    } else if (file_kind && file_kind != (int)*kind) {
+        return RW_ERROR(RW_EINPUT, "%s: file says %s profile, %s expected", r->path,
+                        file_kind == RW_PROFILE_WHEEL ? "wheel" : "rail", *kind == RW_PROFILE_WHEEL ? "wheel" : "rail");
     }
-    /* to metres and the railwear frame */
-    {
-        size_t k = 0;
-        double lf = simpack ? h.len_f : 1000.0;
-        if (!(lf > 0)) {
-            rc = RW_ERROR(RW_EINPUT, "%s: units.len.f must be > 0", path);
-            goto cleanup;
+    return 0;
+}
+
+/* The points to metres and the railwear frame: reference point, the SIMPACK header's
+ * shift, rotation, bounds, spacing and mirrors, MiniProf's downward z, the options. */
+static int reader_to_frame(prof_reader *r, const rw_profile_read_opts *opts)
+{
+    const simpack_hdr *h = &r->h;
+    pt_buf *b = &r->b;
+    size_t k = 0;
+    double lf = r->simpack ? h->len_f : 1000.0;
+    if (!(lf > 0))
+        return RW_ERROR(RW_EINPUT, "%s: units.len.f must be > 0", r->path);
+    double ang = r->simpack ? h->rotate / h->ang_f : 0.0;
+    double ca = cos(ang), sa = sin(ang);
+    for (size_t i = 0; i < b->n; i++) {
+        double y = b->y[i], z = b->z[i];
+        if (r->has_ref) { /* the stated reference point is railwear's origin */
+            y -= r->ref_y;
+            z -= r->ref_z;
         }
-        double ang = simpack ? h.rotate / h.ang_f : 0.0;
-        double ca = cos(ang), sa = sin(ang);
-        for (size_t i = 0; i < b.n; i++) {
-            double y = b.y[i], z = b.z[i];
-            if (has_ref) { /* the stated reference point is railwear's origin */
-                y -= ref_y;
-                z -= ref_z;
+        if (r->miniprof)
+            z = -z; /* MiniProf's vertical points down, as in SIMPACK and CONTACT */
+        if (r->simpack) {
+            y += h->shift_y;
+            z += h->shift_z;
+            if (ang != 0.0) {
+                double yr = ca * y - sa * z, zr = sa * y + ca * z;
+                y = yr;
+                z = zr;
             }
-            if (miniprof)
-                z = -z; /* MiniProf's vertical points down, as in SIMPACK and CONTACT */
-            if (simpack) {
-                y += h.shift_y;
-                z += h.shift_z;
-                if (ang != 0.0) {
-                    double yr = ca * y - sa * z, zr = sa * y + ca * z;
-                    y = yr;
-                    z = zr;
-                }
-                if (h.bymin < h.bymax && (y < h.bymin || y > h.bymax))
+            if (h->bymin < h->bymax && (y < h->bymin || y > h->bymax))
+                continue;
+            if (h->bzmin < h->bzmax && (z < h->bzmin || z > h->bzmax))
+                continue;
+            if (h->dist_min > 0 && k > 0) {
+                double py = b->y[k - 1] * lf * (h->mirror_y ? -1 : 1);
+                double pz = b->z[k - 1] * lf * (h->mirror_z ? 1 : -1);
+                if (hypot(y - py, z - pz) < h->dist_min)
                     continue;
-                if (h.bzmin < h.bzmax && (z < h.bzmin || z > h.bzmax))
-                    continue;
-                if (h.dist_min > 0 && k > 0) {
-                    double py = b.y[k - 1] * lf * (h.mirror_y ? -1 : 1);
-                    double pz = b.z[k - 1] * lf * (h.mirror_z ? 1 : -1);
-                    if (hypot(y - py, z - pz) < h.dist_min)
-                        continue;
-                }
-                if (h.mirror_y)
-                    y = -y;
-                z = h.mirror_z ? z : -z; /* SIMPACK z points down */
             }
-            if (opts->mirror_y)
+            if (h->mirror_y)
                 y = -y;
-            if (opts->flip_z)
-                z = -z;
-            b.y[k] = y / lf;
-            b.z[k] = z / lf;
-            /* Header transforms (shift, rotate, units) can overflow or give NaN; a
-             * real profile lies within metres of its origin. */
-            if (!(fabs(b.y[k]) <= 10.0 && fabs(b.z[k]) <= 10.0)) {
-                rc = RW_ERROR(RW_EINPUT, "%s:%d: point (%g, %g) mm is not finite or is more than 10 m from "
-                              "the profile origin", path, b.line[i], b.y[k] * 1e3, b.z[k] * 1e3);
-                goto cleanup;
-            }
-            b.line[k] = b.line[i];
-            k++;
+            z = h->mirror_z ? z : -z; /* SIMPACK z points down */
         }
-        b.n = k;
+        if (opts->mirror_y)
+            y = -y;
+        if (opts->flip_z)
+            z = -z;
+        b->y[k] = y / lf;
+        b->z[k] = z / lf;
+        /* Header transforms (shift, rotate, units) can overflow or give NaN; a
+         * real profile lies within metres of its origin. */
+        if (!(fabs(b->y[k]) <= 10.0 && fabs(b->z[k]) <= 10.0))
+            return RW_ERROR(RW_EINPUT, "%s:%d: point (%g, %g) mm is not finite or is more than 10 m from "
+                            "the profile origin", r->path, b->line[i], b->y[k] * 1e3, b->z[k] * 1e3);
+        b->line[k] = b->line[i];
+        k++;
     }
-    {
-        size_t bad;
-        int what = validate(b.y, b.z, b.n, 1, &bad);
-        if (what == BAD_FEW) {
-            rc = RW_ERROR(RW_EINPUT, "%s: too few points (%zu, need at least %d)", path, b.n,
-                          RW_PROFILE_MIN_POINTS);
-            goto cleanup;
-        }
-        if (what != BAD_NONE) {
-            rc = RW_ERROR(RW_EINPUT, "%s:%d: %s", path, b.line[bad], bad_text(what));
-            goto cleanup;
-        }
-        size_t i0, j0;
-        int nomem;
-        if (find_crossing(b.y, b.z, b.n, &i0, &j0, &nomem)) {
-            rc = RW_ERROR(RW_EINPUT, "%s:%d: %s (segment from this line crosses the one from line %d)",
-                          path, b.line[j0], bad_text(BAD_CROSS), b.line[i0]);
-            goto cleanup;
-        }
-        if (nomem) {
-            rc = RW_ERROR(RW_ENOMEM, "profile reader: out of memory");
-            goto cleanup;
-        }
-        for (size_t i = 1; i < b.n; i++) {
-            double step = hypot(b.y[i] - b.y[i - 1], b.z[i] - b.z[i - 1]);
-            if (step > MAX_STEP) {
-                rc = RW_ERROR(RW_EINPUT, "%s:%d: too sparse: %.2f mm from the previous point (line %d); a profile "
-                              "file needs a point at least every %.0f mm", path, b.line[i], 1e3 * step,
-                              b.line[i - 1], 1e3 * MAX_STEP);
-                goto cleanup;
-            }
-        }
-        RW_TRY(check_orientation(&b, kind, path));
+    b->n = k;
+    return 0;
+}
+
+/* The points make a profile: enough, finite, monotone, not crossing, dense, the right
+ * way up; errors name the file line. */
+static int check_points(const pt_buf *b, rw_profile_kind kind, const char *path)
+{
+    size_t bad;
+    int what = validate(b->y, b->z, b->n, 1, &bad);
+    if (what == BAD_FEW)
+        return RW_ERROR(RW_EINPUT, "%s: too few points (%zu, need at least %d)", path, b->n, RW_PROFILE_MIN_POINTS);
+    if (what != BAD_NONE)
+        return RW_ERROR(RW_EINPUT, "%s:%d: %s", path, b->line[bad], bad_text(what));
+    size_t i0, j0;
+    int nomem;
+    if (find_crossing(b->y, b->z, b->n, &i0, &j0, &nomem))
+        return RW_ERROR(RW_EINPUT, "%s:%d: %s (segment from this line crosses the one from line %d)", path,
+                        b->line[j0], bad_text(BAD_CROSS), b->line[i0]);
+    if (nomem)
+        return RW_ERROR(RW_ENOMEM, "profile reader: out of memory");
+    for (size_t i = 1; i < b->n; i++) {
+        double step = hypot(b->y[i] - b->y[i - 1], b->z[i] - b->z[i - 1]);
+        if (step > MAX_STEP)
+            return RW_ERROR(RW_EINPUT, "%s:%d: too sparse: %.2f mm from the previous point (line %d); a profile "
+                            "file needs a point at least every %.0f mm", path, b->line[i], 1e3 * step,
+                            b->line[i - 1], 1e3 * MAX_STEP);
     }
-    {
-        rw_profile *p = NULL;
-        rc = build(&p, b.y, b.z, b.n, kind, 0.0);
-        if (rc < 0) {
-            rw_error_prefix("%s: ", path);
-            goto cleanup;
-        }
-        if (name[0])
-            rw_profile_set_name(p, name);
-        else {
-            char bn[RW_PROFILE_NAME_MAX];
-            rw_profile_set_name(p, base_name(path, bn, sizeof bn));
-        }
-        if (kind == RW_PROFILE_WHEEL && isfinite(inner))
-            p->inner_face = inner;
-        *out = p;
+    return check_orientation(b, kind, path);
+}
+
+/* The profile of the points, named by the file (or its base name). */
+static int reader_build(rw_profile **out, const prof_reader *r, rw_profile_kind kind)
+{
+    rw_profile *p = NULL;
+    int rc = build(&p, r->b.y, r->b.z, r->b.n, kind, 0.0);
+    if (rc < 0) {
+        rw_error_prefix("%s: ", r->path);
+        return rc;
     }
+    if (r->name[0]) {
+        rw_profile_set_name(p, r->name);
+    } else {
+        char bn[RW_PROFILE_NAME_MAX];
+        rw_profile_set_name(p, base_name(r->path, bn, sizeof bn));
+    }
+    if (kind == RW_PROFILE_WHEEL && isfinite(r->inner))
+        p->inner_face = r->inner;
+    *out = p;
+    return 0;
+}
+
+int rw_profile_load_opts(rw_profile **out, const char *path, const rw_profile_read_opts *opts)
+{
+    prof_reader r;
+    rw_profile_kind kind = opts->kind;
+    *out = NULL;
+    RW_CHECK(reader_init(&r, path, opts->format));
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return RW_ERROR(RW_EIO, "%s: cannot open: %s", path, strerror(errno));
+    int rc = 0;
+    RW_TRY(read_lines(&r, f));
+    RW_TRY(reader_kind(&r, &kind));
+    RW_TRY(reader_to_frame(&r, opts));
+    RW_TRY(check_points(&r.b, kind, path));
+    RW_TRY(reader_build(out, &r, kind));
 cleanup:
-    if (f)
-        fclose(f);
-    free(b.y);
-    free(b.z);
-    free(b.line);
+    fclose(f);
+    free(r.b.y);
+    free(r.b.z);
+    free(r.b.line);
     return rc;
 }
 
