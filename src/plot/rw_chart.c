@@ -1815,94 +1815,84 @@ static int fit_3d(rw_chart_axes *ax, view3 *v, labels3 *L)
     return 0;
 }
 
-static int draw_3d(rw_chart_axes *ax)
+/* Buffers of a 3-D panel: triangle vertices, surface points and colours, line vertices;
+ * the back planes (the coordinate of the pane normal to each axis). */
+typedef struct surf3 {
+    float *xyz, *lines;
+    uint8_t *rgba;
+    double *P;
+    rw_color *C;
+    size_t lcap;
+    double bk[3];
+} surf3;
+
+/* The back panes, drawn without depth, and the grid lines of the ticks on them. */
+static int draw_panes(rw_chart_axes *ax, const view3 *v, surf3 *s)
 {
-    rw_chart *ch = ax->ch;
-    rw_canvas *cv = ch->cv;
-    int rc = 0;
-    view3 v;
-    labels3 *L = malloc(sizeof *L);
-    if (!L)
-        return RW_ERROR(RW_ENOMEM, "3-D labels");
-    layout_3d(ax, &v);
-    rc = fit_3d(ax, &v, L);
-    if (rc < 0) {
-        free(L);
-        return rc;
-    }
-    int nx = ax->snx, ny = ax->sny;
-    size_t nq = (size_t)(nx - 1) * (size_t)(ny - 1);
-    size_t cap = nq * 6 + 64;
-    float *xyz = malloc(sizeof *xyz * 3 * cap);
-    uint8_t *rgba = malloc(4 * cap);
-    double *P = malloc(sizeof *P * 3 * (size_t)nx * (size_t)ny);
-    rw_color *C = malloc(sizeof *C * (size_t)nx * (size_t)ny);
-    size_t lcap = 2 * ((size_t)nx * ny * 2 + 200);
-    float *lines = malloc(sizeof *lines * 3 * lcap);
-    if (!xyz || !rgba || !P || !C || !lines) {
-        rc = RW_ERROR(RW_ENOMEM, "surface buffers");
-        goto cleanup;
-    }
-    double sxs = sgn(v.e[0]), sys = sgn(v.e[1]), szs = sgn(v.e[2]);
-    double bxk = -sxs * v.b[0], byk = -sys * v.b[1], bzk = -szs * v.b[2]; /* back planes */
+    rw_canvas *cv = ax->ch->cv;
+    const double bxk = s->bk[0], byk = s->bk[1], bzk = s->bk[2];
     double tstep[3], tk0[3];
     int tn[3];
     for (int a = 0; a < 3; a++) {
-        tstep[a] = rw_chart_nice_step(v.lo[a], v.hi[a], a == 2 ? 4 : 5);
-        tn[a] = tick_range(v.lo[a], v.hi[a], tstep[a], &tk0[a]);
+        tstep[a] = rw_chart_nice_step(v->lo[a], v->hi[a], a == 2 ? 4 : 5);
+        tn[a] = tick_range(v->lo[a], v->hi[a], tstep[a], &tk0[a]);
     }
-    /* back panes */
     int nv = 0;
     rw_color pane = {240, 240, 242, 255};
     double quads[3][4][3] = {
-        {{bxk, -v.b[1], -v.b[2]}, {bxk, v.b[1], -v.b[2]}, {bxk, v.b[1], v.b[2]}, {bxk, -v.b[1], v.b[2]}},
-        {{-v.b[0], byk, -v.b[2]}, {v.b[0], byk, -v.b[2]}, {v.b[0], byk, v.b[2]}, {-v.b[0], byk, v.b[2]}},
-        {{-v.b[0], -v.b[1], bzk}, {v.b[0], -v.b[1], bzk}, {v.b[0], v.b[1], bzk}, {-v.b[0], v.b[1], bzk}}};
+        {{bxk, -v->b[1], -v->b[2]}, {bxk, v->b[1], -v->b[2]}, {bxk, v->b[1], v->b[2]}, {bxk, -v->b[1], v->b[2]}},
+        {{-v->b[0], byk, -v->b[2]}, {v->b[0], byk, -v->b[2]}, {v->b[0], byk, v->b[2]}, {-v->b[0], byk, v->b[2]}},
+        {{-v->b[0], -v->b[1], bzk}, {v->b[0], -v->b[1], bzk}, {v->b[0], v->b[1], bzk}, {-v->b[0], v->b[1], bzk}}};
     for (int f = 0; f < 3; f++) {
         static const int tri[6] = {0, 1, 2, 0, 2, 3};
         for (int k = 0; k < 6; k++)
-            put_vertex(xyz, rgba, &nv, &v, quads[f][tri[k]], pane);
+            put_vertex(s->xyz, s->rgba, &nv, v, quads[f][tri[k]], pane);
     }
     /* the panes are the farthest faces: drawn without depth so a surface lying
      * on the floor cannot z-fight with it */
-    RW_TRY(rw_canvas_triangles(cv, nv, xyz, rgba, 0));
-    /* grid lines on the panes */
+    RW_CHECK(rw_canvas_triangles(cv, nv, s->xyz, s->rgba, 0));
     int nl = 0;
     for (int a = 0; a < 3; a++)
         for (int i = 0; i < tn[a]; i++) {
-            double w = v3_box(&v, a, (tk0[a] + i) * tstep[a]);
+            double w = v3_box(v, a, (tk0[a] + i) * tstep[a]);
             for (int f = 0; f < 3; f++) {
                 if (f == a)
                     continue;
                 /* on the pane normal to f, a line of constant axis a along the third axis */
                 int o = 3 - a - f;
                 double p0[3], p1[3];
-                p0[f] = p1[f] = f == 0 ? bxk : f == 1 ? byk : bzk;
+                p0[f] = p1[f] = s->bk[f];
                 p0[a] = p1[a] = w;
-                p0[o] = -v.b[o];
-                p1[o] = v.b[o];
-                if ((size_t)nl + 2 <= lcap)
-                    put_line(lines, &nl, &v, p0, p1);
+                p0[o] = -v->b[o];
+                p1[o] = v->b[o];
+                if ((size_t)nl + 2 <= s->lcap)
+                    put_line(s->lines, &nl, v, p0, p1);
             }
         }
     for (int k = 0; k < nl; k++)
-        lines[3 * k + 2] = 0.999f;
-    RW_TRY(rw_canvas_lines_depth(cv, nl, lines, 1.0, (rw_color){200, 200, 204, 255}, 0.0));
-    /* surface: colour by height, Lambert + Blinn-Phong lighting, two-sided */
+        s->lines[3 * k + 2] = 0.999f;
+    return rw_canvas_lines_depth(cv, nl, s->lines, 1.0, (rw_color){200, 200, 204, 255}, 0.0);
+}
+
+/* Surface points in the box, and their colours: by height, Lambert + Blinn-Phong
+ * lighting, two-sided. */
+static void shade_surface(const rw_chart_axes *ax, const view3 *v, double *P, rw_color *C)
+{
+    const int nx = ax->snx, ny = ax->sny;
     for (int j = 0; j < ny; j++)
         for (int i = 0; i < nx; i++) {
             size_t k = (size_t)j * nx + i;
-            P[3 * k] = v3_box(&v, 0, ax->sx[i]);
-            P[3 * k + 1] = v3_box(&v, 1, ax->sy[j]);
-            P[3 * k + 2] = v3_box(&v, 2, ax->sz[k]);
+            P[3 * k] = v3_box(v, 0, ax->sx[i]);
+            P[3 * k + 1] = v3_box(v, 1, ax->sy[j]);
+            P[3 * k + 2] = v3_box(v, 2, ax->sz[k]);
         }
-    double Ld[3] = {v.e[0] + 0.5 * v.u[0] - 0.4 * v.r[0], v.e[1] + 0.5 * v.u[1] - 0.4 * v.r[1],
-                   v.e[2] + 0.5 * v.u[2] - 0.4 * v.r[2]};
+    double Ld[3] = {v->e[0] + 0.5 * v->u[0] - 0.4 * v->r[0], v->e[1] + 0.5 * v->u[1] - 0.4 * v->r[1],
+                   v->e[2] + 0.5 * v->u[2] - 0.4 * v->r[2]};
     double ll = sqrt(Ld[0] * Ld[0] + Ld[1] * Ld[1] + Ld[2] * Ld[2]);
     double H[3];
     for (int a = 0; a < 3; a++) {
         Ld[a] /= ll;
-        H[a] = Ld[a] + v.e[a];
+        H[a] = Ld[a] + v->e[a];
     }
     double hl = sqrt(H[0] * H[0] + H[1] * H[1] + H[2] * H[2]);
     for (int a = 0; a < 3; a++)
@@ -1920,59 +1910,100 @@ static int draw_3d(rw_chart_axes *ax)
             if (nn > 0)
                 for (int a = 0; a < 3; a++)
                     nrm[a] /= nn;
-            if (nrm[0] * v.e[0] + nrm[1] * v.e[1] + nrm[2] * v.e[2] < 0)
+            if (nrm[0] * v->e[0] + nrm[1] * v->e[1] + nrm[2] * v->e[2] < 0)
                 for (int a = 0; a < 3; a++)
                     nrm[a] = -nrm[a];
             double dif = fmax(0.0, nrm[0] * Ld[0] + nrm[1] * Ld[1] + nrm[2] * Ld[2]);
             double spe = pow(fmax(0.0, nrm[0] * H[0] + nrm[1] * H[1] + nrm[2] * H[2]), 40.0);
             double shade = 0.45 + 0.55 * dif;
-            rw_color base = rw_chart_colormap(ax->scmap, (ax->sz[k] - v.lo[2]) / (v.hi[2] - v.lo[2]));
-            double s = 0.10 * 255.0 * spe;
-            C[k].r = (uint8_t)fmin(255.0, base.r * shade + s);
-            C[k].g = (uint8_t)fmin(255.0, base.g * shade + s);
-            C[k].b = (uint8_t)fmin(255.0, base.b * shade + s);
+            rw_color base = rw_chart_colormap(ax->scmap, (ax->sz[k] - v->lo[2]) / (v->hi[2] - v->lo[2]));
+            double sp = 0.10 * 255.0 * spe;
+            C[k].r = (uint8_t)fmin(255.0, base.r * shade + sp);
+            C[k].g = (uint8_t)fmin(255.0, base.g * shade + sp);
+            C[k].b = (uint8_t)fmin(255.0, base.b * shade + sp);
             C[k].a = 255;
         }
-    nv = 0;
+}
+
+/* The shaded surface, its mesh lines (every mileage row, about 25 lateral columns),
+ * then the box edges on the back panes. */
+static int draw_surface(rw_chart_axes *ax, const view3 *v, surf3 *s)
+{
+    rw_canvas *cv = ax->ch->cv;
+    const int nx = ax->snx, ny = ax->sny;
+    const double *P = s->P;
+    int nv = 0;
     for (int j = 0; j + 1 < ny; j++)
         for (int i = 0; i + 1 < nx; i++) {
             size_t k00 = (size_t)j * nx + i, k10 = k00 + 1, k01 = k00 + nx, k11 = k01 + 1;
             size_t tri[6] = {k00, k10, k11, k00, k11, k01};
             for (int q = 0; q < 6; q++)
-                put_vertex(xyz, rgba, &nv, &v, &P[3 * tri[q]], C[tri[q]]);
+                put_vertex(s->xyz, s->rgba, &nv, v, &P[3 * tri[q]], s->C[tri[q]]);
         }
-    RW_TRY(rw_canvas_triangles(cv, nv, xyz, rgba, 1));
-    /* mesh lines: every mileage row, about 25 lateral columns */
-    nl = 0;
+    RW_CHECK(rw_canvas_triangles(cv, nv, s->xyz, s->rgba, 1));
+    int nl = 0;
     int jstep = ny > 40 ? (ny + 29) / 30 : 1, istep = nx > 25 ? (nx + 24) / 25 : 1;
     for (int j = 0; j < ny; j += jstep)
         for (int i = 0; i + 1 < nx; i++)
-            if ((size_t)nl + 2 <= lcap)
-                put_line(lines, &nl, &v, &P[3 * ((size_t)j * nx + i)], &P[3 * ((size_t)j * nx + i + 1)]);
+            if ((size_t)nl + 2 <= s->lcap)
+                put_line(s->lines, &nl, v, &P[3 * ((size_t)j * nx + i)], &P[3 * ((size_t)j * nx + i + 1)]);
     for (int i = 0; i < nx; i += istep)
         for (int j = 0; j + 1 < ny; j++)
-            if ((size_t)nl + 2 <= lcap)
-                put_line(lines, &nl, &v, &P[3 * ((size_t)j * nx + i)], &P[3 * ((size_t)(j + 1) * nx + i)]);
-    RW_TRY(rw_canvas_lines_depth(cv, nl, lines, 1.0, (rw_color){20, 20, 30, 90}, 0.004));
-    /* box edges behind, then the axes with ticks */
+            if ((size_t)nl + 2 <= s->lcap)
+                put_line(s->lines, &nl, v, &P[3 * ((size_t)j * nx + i)], &P[3 * ((size_t)(j + 1) * nx + i)]);
+    RW_CHECK(rw_canvas_lines_depth(cv, nl, s->lines, 1.0, (rw_color){20, 20, 30, 90}, 0.004));
     nl = 0;
     for (int a = 0; a < 3; a++) {
         for (int s1 = -1; s1 <= 1; s1 += 2)
             for (int s2 = -1; s2 <= 1; s2 += 2) {
                 int o1 = (a + 1) % 3, o2 = (a + 2) % 3;
                 double p0[3], p1[3];
-                p0[a] = -v.b[a];
-                p1[a] = v.b[a];
-                p0[o1] = p1[o1] = s1 * v.b[o1];
-                p0[o2] = p1[o2] = s2 * v.b[o2];
-                double back[3] = {bxk, byk, bzk};
+                p0[a] = -v->b[a];
+                p1[a] = v->b[a];
+                p0[o1] = p1[o1] = s1 * v->b[o1];
+                p0[o2] = p1[o2] = s2 * v->b[o2];
                 /* only edges on a back pane */
-                if (p0[o1] != back[o1] && p0[o2] != back[o2])
+                if (p0[o1] != s->bk[o1] && p0[o2] != s->bk[o2])
                     continue;
-                put_line(lines, &nl, &v, p0, p1);
+                put_line(s->lines, &nl, v, p0, p1);
             }
     }
-    RW_TRY(rw_canvas_lines_depth(cv, nl, lines, 1.5, (rw_color){120, 120, 125, 255}, 0.0));
+    return rw_canvas_lines_depth(cv, nl, s->lines, 1.5, (rw_color){120, 120, 125, 255}, 0.0);
+}
+
+static int draw_3d(rw_chart_axes *ax)
+{
+    rw_chart *ch = ax->ch;
+    int rc = 0;
+    view3 v;
+    labels3 *L = malloc(sizeof *L);
+    if (!L)
+        return RW_ERROR(RW_ENOMEM, "3-D labels");
+    layout_3d(ax, &v);
+    rc = fit_3d(ax, &v, L);
+    if (rc < 0) {
+        free(L);
+        return rc;
+    }
+    int nx = ax->snx, ny = ax->sny;
+    size_t nq = (size_t)(nx - 1) * (size_t)(ny - 1);
+    size_t cap = nq * 6 + 64;
+    surf3 s;
+    s.xyz = malloc(sizeof *s.xyz * 3 * cap);
+    s.rgba = malloc(4 * cap);
+    s.P = malloc(sizeof *s.P * 3 * (size_t)nx * (size_t)ny);
+    s.C = malloc(sizeof *s.C * (size_t)nx * (size_t)ny);
+    s.lcap = 2 * ((size_t)nx * ny * 2 + 200);
+    s.lines = malloc(sizeof *s.lines * 3 * s.lcap);
+    if (!s.xyz || !s.rgba || !s.P || !s.C || !s.lines) {
+        rc = RW_ERROR(RW_ENOMEM, "surface buffers");
+        goto cleanup;
+    }
+    for (int a = 0; a < 3; a++) /* back planes */
+        s.bk[a] = -sgn(v.e[a]) * v.b[a];
+    RW_TRY(draw_panes(ax, &v, &s));
+    shade_surface(ax, &v, s.P, s.C);
+    RW_TRY(draw_surface(ax, &v, &s));
     L->emit = 1;
     RW_TRY(axes_3d(ax, &v, L));
     if (ax->title)
@@ -1983,11 +2014,11 @@ static int draw_3d(rw_chart_axes *ax)
         RW_TRY(draw_colorbar(ax, ax->cell[1] + 0.2 * h, ax->cell[3] - 0.2 * h));
     }
 cleanup:
-    free(xyz);
-    free(rgba);
-    free(P);
-    free(C);
-    free(lines);
+    free(s.xyz);
+    free(s.rgba);
+    free(s.P);
+    free(s.C);
+    free(s.lines);
     free(L);
     return rc;
 }
