@@ -438,19 +438,9 @@ cleanup:
     return rc;
 }
 
-int rw_figure_contact_distribution(const char *png_path, const rw_fig_contact_dist_data *d)
+/* Lateral range of the contact figure: given, or that of the contacts and the profile. */
+static void dist_range(const rw_fig_contact_dist_data *d, double *lo_out, double *hi_out)
 {
-    if (!d || d->n_sets < 1 || d->n_sets > RW_FIG_CONTACT_SETS_MAX || !d->sets)
-        return RW_ERROR(RW_EINPUT, "contact distribution figure: %d sets (1 .. %d)", d ? d->n_sets : 0,
-                        RW_FIG_CONTACT_SETS_MAX);
-    for (int s = 0; s < d->n_sets; s++)
-        if (d->sets[s].n < 0 || (d->sets[s].n > 0 && !d->sets[s].y_mm))
-            return RW_ERROR(RW_EINPUT, "contact set %d: %d points and NULL positions", s, d->sets[s].n);
-    if (d->n_profile > 0 && (!d->profile_y_mm || !d->profile_z_mm))
-        return RW_ERROR(RW_EINPUT, "contact distribution: profile with NULL arrays");
-    int rc = 0;
-    rw_chart *ch = NULL;
-    double *edges = NULL, *h = NULL;
     double lo = d->y_lo_mm, hi = d->y_hi_mm;
     if (!(hi > lo)) {
         lo = INFINITY;
@@ -471,6 +461,70 @@ int rw_figure_contact_distribution(const char *png_path, const rw_fig_contact_di
             hi = lo + 10;
         }
     }
+    *lo_out = lo;
+    *hi_out = hi;
+}
+
+/* Histogram h of the nb bins of width bin from e0 of one set's (weighted) contacts;
+ * in percent of the set's total unless the weights have their own label. */
+static void dist_histogram(const rw_fig_contact_set *cs, double e0, double bin, int nb, int percent, double *h)
+{
+    double tot = 0;
+    for (int b = 0; b < nb; b++)
+        h[b] = 0;
+    for (int i = 0; i < cs->n; i++) {
+        double w = cs->weight ? cs->weight[i] : 1.0, y = cs->y_mm[i];
+        if (!isfinite(y) || !isfinite(w))
+            continue;
+        int b = (int)floor((y - e0) / bin);
+        if (b < 0 || b >= nb)
+            continue;
+        h[b] += w;
+        tot += w;
+    }
+    if (percent && tot > 0)
+        for (int b = 0; b < nb; b++)
+            h[b] *= 100.0 / tot;
+}
+
+/* Mark on the profile panel where a set's contacts lie (bins above 2 % of its peak). */
+static int dist_marks(rw_chart_axes *prof, const rw_fig_contact_dist_data *d, const double *edges, const double *h,
+                      int nb, rw_color color)
+{
+    rw_chart_style mk = RW_CHART_STYLE_INIT;
+    mk.color = color;
+    mk.line_width = 0;
+    mk.marker = RW_MARKER_CIRCLE;
+    mk.marker_size = 7;
+    double hmax = 0;
+    for (int b = 0; b < nb; b++)
+        hmax = fmax(hmax, h[b]);
+    for (int b = 0; b < nb; b++) {
+        if (!(h[b] > 0.02 * hmax))
+            continue;
+        double yc = 0.5 * (edges[b] + edges[b + 1]);
+        double zc = interp(d->n_profile, d->profile_y_mm, d->profile_z_mm, yc);
+        if (isfinite(zc))
+            RW_CHECK(rw_chart_line(prof, 1, &yc, &zc, &mk));
+    }
+    return 0;
+}
+
+int rw_figure_contact_distribution(const char *png_path, const rw_fig_contact_dist_data *d)
+{
+    if (!d || d->n_sets < 1 || d->n_sets > RW_FIG_CONTACT_SETS_MAX || !d->sets)
+        return RW_ERROR(RW_EINPUT, "contact distribution figure: %d sets (1 .. %d)", d ? d->n_sets : 0,
+                        RW_FIG_CONTACT_SETS_MAX);
+    for (int s = 0; s < d->n_sets; s++)
+        if (d->sets[s].n < 0 || (d->sets[s].n > 0 && !d->sets[s].y_mm))
+            return RW_ERROR(RW_EINPUT, "contact set %d: %d points and NULL positions", s, d->sets[s].n);
+    if (d->n_profile > 0 && (!d->profile_y_mm || !d->profile_z_mm))
+        return RW_ERROR(RW_EINPUT, "contact distribution: profile with NULL arrays");
+    int rc = 0;
+    rw_chart *ch = NULL;
+    double *edges = NULL, *h = NULL;
+    double lo, hi;
+    dist_range(d, &lo, &hi);
     double bin = d->bin_mm > 0 ? d->bin_mm : 1.0;
     double e0 = floor(lo / bin) * bin;
     int nb = (int)ceil((hi - e0) / bin - 1e-9);
@@ -508,22 +562,7 @@ int rw_figure_contact_distribution(const char *png_path, const rw_fig_contact_di
     rw_chart_axes_xlim(hist, e0, edges[nb]);
     for (int s = 0; s < d->n_sets; s++) {
         const rw_fig_contact_set *cs = &d->sets[s];
-        double tot = 0;
-        for (int b = 0; b < nb; b++)
-            h[b] = 0;
-        for (int i = 0; i < cs->n; i++) {
-            double w = cs->weight ? cs->weight[i] : 1.0, y = cs->y_mm[i];
-            if (!isfinite(y) || !isfinite(w))
-                continue;
-            int b = (int)floor((y - e0) / bin);
-            if (b < 0 || b >= nb)
-                continue;
-            h[b] += w;
-            tot += w;
-        }
-        if (!d->weight_label && tot > 0)
-            for (int b = 0; b < nb; b++)
-                h[b] *= 100.0 / tot;
+        dist_histogram(cs, e0, bin, nb, !d->weight_label, h);
         rw_chart_style st = RW_CHART_STYLE_INIT;
         st.color = rw_chart_palette(s);
         st.line_width = 2.0;
@@ -531,25 +570,8 @@ int rw_figure_contact_distribution(const char *png_path, const rw_fig_contact_di
         rw_color fill = st.color;
         fill.a = d->n_sets > 1 ? 80 : 140;
         RW_TRY(rw_chart_bars(hist, nb, edges, h, fill, &st));
-        if (prof) {
-            /* mark where the contacts lie on the profile */
-            rw_chart_style mk = RW_CHART_STYLE_INIT;
-            mk.color = st.color;
-            mk.line_width = 0;
-            mk.marker = RW_MARKER_CIRCLE;
-            mk.marker_size = 7;
-            double hmax = 0;
-            for (int b = 0; b < nb; b++)
-                hmax = fmax(hmax, h[b]);
-            for (int b = 0; b < nb; b++) {
-                if (!(h[b] > 0.02 * hmax))
-                    continue;
-                double yc = 0.5 * (edges[b] + edges[b + 1]);
-                double zc = interp(d->n_profile, d->profile_y_mm, d->profile_z_mm, yc);
-                if (isfinite(zc))
-                    RW_TRY(rw_chart_line(prof, 1, &yc, &zc, &mk));
-            }
-        }
+        if (prof) /* mark where the contacts lie on the profile */
+            RW_TRY(dist_marks(prof, d, edges, h, nb, st.color));
     }
     rw_chart_legend(hist, RW_LEGEND_AUTO);
     if (prof)
