@@ -656,6 +656,57 @@ static int ellipse_outline(rw_chart_axes *ax, double a_mm, double b_mm)
     return rw_chart_line(ax, NE, x, y, &st);
 }
 
+/* The legend of the stick / slip panel. */
+static int stick_slip_legend(rw_chart_axes *as, rw_color stick, rw_color slip)
+{
+    rw_chart_style lg = RW_CHART_STYLE_INIT;
+    lg.line_width = 0;
+    lg.color = stick;
+    lg.label = "stick (adhesion)";
+    RW_CHECK(rw_chart_legend_entry(as, &lg));
+    lg.color = slip;
+    lg.label = "slip";
+    RW_CHECK(rw_chart_legend_entry(as, &lg));
+    rw_chart_legend(as, RW_LEGEND_AUTO);
+    return 0;
+}
+
+/* Fourth panel: traction and its bound mu p along x on the strip nearest y = 0
+ * (x, y in mm, p, q in MPa; cx, cp, cq: room for nx values). */
+static int maps_section(rw_chart *ch, const rw_fig_contact_maps_data *d, const double *x, const double *y,
+                        const double *p, const double *q, double *cx, double *cp, double *cq)
+{
+    const int nx = d->nx, ny = d->ny;
+    rw_chart_axes *ac;
+    RW_CHECK(rw_chart_grid_axes(ch, &ac, 2, 2, 1, 1));
+    int jc = 0;
+    for (int j = 1; j < ny; j++)
+        if (fabs(y[j]) < fabs(y[jc]))
+            jc = j;
+    char t2[96];
+    snprintf(t2, sizeof t2, "along x at y = %.2f mm", fabs(y[jc]) < 5e-3 ? 0.0 : y[jc]);
+    RW_CHECK(rw_chart_axes_labels(ac, t2, "rolling direction x [mm]", "stress [MPa]"));
+    for (int i = 0; i < nx; i++) {
+        size_t k = (size_t)jc * nx + i;
+        int in = d->state[k] != 0;
+        cx[i] = x[i];
+        cp[i] = in ? d->mu * p[k] : NAN;
+        cq[i] = in ? q[k] : NAN;
+    }
+    rw_chart_style st = RW_CHART_STYLE_INIT;
+    st.color = rw_chart_palette(1);
+    st.dash = RW_DASH_DASHED;
+    st.label = "traction bound \xce\xbcp";
+    RW_CHECK(rw_chart_line(ac, nx, cx, cp, &st));
+    st.color = rw_chart_palette(0);
+    st.dash = RW_DASH_SOLID;
+    st.line_width = 3;
+    st.label = "traction |q|";
+    RW_CHECK(rw_chart_line(ac, nx, cx, cq, &st));
+    rw_chart_legend(ac, RW_LEGEND_AUTO);
+    return 0;
+}
+
 int rw_figure_contact_maps(const char *png_path, const rw_fig_contact_maps_data *d)
 {
     if (!d || d->nx < 1 || d->ny < 1 || !d->x_m || !d->y_m || !d->pressure_pa || !d->traction_pa || !d->state)
@@ -719,44 +770,9 @@ int rw_figure_contact_maps(const char *png_path, const rw_fig_contact_maps_data 
         rw_chart_axes_equal(all[k], 1);
         RW_TRY(ellipse_outline(all[k], d->a_m * 1e3, d->b_m * 1e3));
     }
-    rw_chart_style lg = RW_CHART_STYLE_INIT;
-    lg.line_width = 0;
-    lg.color = stick;
-    lg.label = "stick (adhesion)";
-    RW_TRY(rw_chart_legend_entry(as, &lg));
-    lg.color = slip;
-    lg.label = "slip";
-    RW_TRY(rw_chart_legend_entry(as, &lg));
-    rw_chart_legend(as, RW_LEGEND_AUTO);
-    if (four) {
-        rw_chart_axes *ac;
-        RW_TRY(rw_chart_grid_axes(ch, &ac, 2, 2, 1, 1));
-        int jc = 0;
-        for (int j = 1; j < ny; j++)
-            if (fabs(y[j]) < fabs(y[jc]))
-                jc = j;
-        char t2[96];
-        snprintf(t2, sizeof t2, "along x at y = %.2f mm", fabs(y[jc]) < 5e-3 ? 0.0 : y[jc]);
-        RW_TRY(rw_chart_axes_labels(ac, t2, xl, "stress [MPa]"));
-        for (int i = 0; i < nx; i++) {
-            size_t k = (size_t)jc * nx + i;
-            int in = d->state[k] != 0;
-            cx[i] = x[i];
-            cp[i] = in ? d->mu * p[k] : NAN;
-            cq[i] = in ? q[k] : NAN;
-        }
-        rw_chart_style st = RW_CHART_STYLE_INIT;
-        st.color = rw_chart_palette(1);
-        st.dash = RW_DASH_DASHED;
-        st.label = "traction bound \xce\xbcp";
-        RW_TRY(rw_chart_line(ac, nx, cx, cp, &st));
-        st.color = rw_chart_palette(0);
-        st.dash = RW_DASH_SOLID;
-        st.line_width = 3;
-        st.label = "traction |q|";
-        RW_TRY(rw_chart_line(ac, nx, cx, cq, &st));
-        rw_chart_legend(ac, RW_LEGEND_AUTO);
-    }
+    RW_TRY(stick_slip_legend(as, stick, slip));
+    if (four)
+        RW_TRY(maps_section(ch, d, x, y, p, q, cx, cp, cq));
     RW_TRY(rw_chart_save(ch, png_path));
 cleanup:
     free(x);
@@ -864,22 +880,11 @@ cleanup:
 
 /* ---- (10) bifurcation diagram of the hunting continuation --------------------------------- */
 
-int rw_figure_bifurcation(const char *png_path, const rw_fig_bifurcation_data *d)
+/* Speed range of the bifurcation diagram: the runs and the linear critical speed. */
+static void bif_speed_range(const rw_fig_bifurcation_data *d, double *vlo_out, double *vhi_out)
 {
-    if (!d || d->n < 0 || (d->n > 0 && (!d->speed_kmh || !d->amplitude_mm || !d->alive)))
-        return RW_ERROR(RW_EINPUT, "bifurcation figure: %d points with NULL arrays", d ? d->n : -1);
-    int rc = 0;
-    rw_chart *ch = NULL;
-    double *xs = NULL, *ys = NULL;
-    int n = d->n, nc = 0, nd = 0;
-    xs = malloc(sizeof *xs * (size_t)(2 * n + 2));
-    ys = malloc(sizeof *ys * (size_t)(2 * n + 2));
-    if (!xs || !ys) {
-        rc = RW_ERROR(RW_ENOMEM, "bifurcation figure");
-        goto cleanup;
-    }
     double vlo = INFINITY, vhi = -INFINITY;
-    for (int i = 0; i < n; i++) {
+    for (int i = 0; i < d->n; i++) {
         if (isfinite(d->speed_kmh[i])) {
             vlo = fmin(vlo, d->speed_kmh[i]);
             vhi = fmax(vhi, d->speed_kmh[i]);
@@ -893,16 +898,15 @@ int rw_figure_bifurcation(const char *png_path, const rw_fig_bifurcation_data *d
         vlo = isfinite(vlo) ? vlo - 10 : 0;
         vhi = vlo + 20;
     }
-    const char *sub = "Bifurcation diagram of hunting (continuation of the limit cycle)";
-    char title[160];
-    if (!d->title && isfinite(d->mileage_km)) {
-        snprintf(title, sizeof title, "%s, after %.0f km", sub, d->mileage_km);
-        sub = title;
-    }
-    RW_TRY(new_chart(&ch, d->width_px, d->height_px, d->title, sub));
-    rw_chart_axes *ax;
-    RW_TRY(rw_chart_grid_axes(ch, &ax, 1, 1, 0, 0));
-    RW_TRY(rw_chart_axes_labels(ax, NULL, "speed [km/h]", "lateral amplitude of the leading wheelset [mm]"));
+    *vlo_out = vlo;
+    *vhi_out = vhi;
+}
+
+/* The runs: those with a cycle as the upper branch in speed order, the decayed ones
+ * as hollow squares (xs, ys: room for 2 n + 2 values). */
+static int bif_branches(rw_chart_axes *ax, const rw_fig_bifurcation_data *d, double *xs, double *ys)
+{
+    int n = d->n, nc = 0, nd = 0;
     /* upper branch: the runs with a cycle, in speed order (insertion sort, few points) */
     for (int i = 0; i < n; i++) {
         if (!d->alive[i] || !isfinite(d->amplitude_mm[i]))
@@ -922,7 +926,7 @@ int rw_figure_bifurcation(const char *png_path, const rw_fig_bifurcation_data *d
         st.marker = RW_MARKER_CIRCLE;
         st.marker_size = 9;
         st.label = "limit cycle (continuation)";
-        RW_TRY(rw_chart_line(ax, nc, xs, ys, &st));
+        RW_CHECK(rw_chart_line(ax, nc, xs, ys, &st));
     }
     for (int i = 0; i < n; i++) {
         if (d->alive[i])
@@ -939,39 +943,74 @@ int rw_figure_bifurcation(const char *png_path, const rw_fig_bifurcation_data *d
         st.marker_hollow = 1;
         st.marker_size = 11;
         st.label = "no cycle (decayed)";
-        RW_TRY(rw_chart_line(ax, nd, xs + n, ys + n, &st));
+        RW_CHECK(rw_chart_line(ax, nd, xs + n, ys + n, &st));
     }
-    /* zero branch: stable below the linear critical speed, unstable above */
-    {
-        double vl = isfinite(d->v_lin_kmh) ? fmin(fmax(d->v_lin_kmh, vlo), vhi) : vhi;
-        double zx[2] = {vlo, vl}, zy[2] = {0, 0};
-        rw_chart_style st = RW_CHART_STYLE_INIT;
-        st.color = (rw_color){40, 40, 40, 255};
-        st.label = "centred running, stable";
-        RW_TRY(rw_chart_line(ax, 2, zx, zy, &st));
-        if (vl < vhi) {
-            double ux[2] = {vl, vhi};
-            st.dash = RW_DASH_DASHED;
-            st.label = "centred running, unstable";
-            RW_TRY(rw_chart_line(ax, 2, ux, zy, &st));
-        }
+    return 0;
+}
+
+/* The zero branch (stable below the linear critical speed, unstable above) and the
+ * linear and nonlinear critical speeds. */
+static int bif_reference_lines(rw_chart_axes *ax, const rw_fig_bifurcation_data *d, double vlo, double vhi)
+{
+    double vl = isfinite(d->v_lin_kmh) ? fmin(fmax(d->v_lin_kmh, vlo), vhi) : vhi;
+    double zx[2] = {vlo, vl}, zy[2] = {0, 0};
+    rw_chart_style st = RW_CHART_STYLE_INIT;
+    st.color = (rw_color){40, 40, 40, 255};
+    st.label = "centred running, stable";
+    RW_CHECK(rw_chart_line(ax, 2, zx, zy, &st));
+    if (vl < vhi) {
+        double ux[2] = {vl, vhi};
+        st.dash = RW_DASH_DASHED;
+        st.label = "centred running, unstable";
+        RW_CHECK(rw_chart_line(ax, 2, ux, zy, &st));
     }
     if (isfinite(d->v_lin_kmh)) {
-        rw_chart_style st = RW_CHART_STYLE_INIT;
-        st.color = rw_chart_palette(2);
-        st.dash = RW_DASH_DOTTED;
-        st.line_width = 2;
-        st.label = "linear critical speed";
-        RW_TRY(rw_chart_refline(ax, 1, d->v_lin_kmh, &st));
+        rw_chart_style sl = RW_CHART_STYLE_INIT;
+        sl.color = rw_chart_palette(2);
+        sl.dash = RW_DASH_DOTTED;
+        sl.line_width = 2;
+        sl.label = "linear critical speed";
+        RW_CHECK(rw_chart_refline(ax, 1, d->v_lin_kmh, &sl));
     }
     if (isfinite(d->v_crit_kmh)) {
-        rw_chart_style st = RW_CHART_STYLE_INIT;
-        st.color = FIG_LIMIT;
-        st.dash = RW_DASH_DASHED;
-        st.line_width = 2;
-        st.label = "nonlinear critical speed";
-        RW_TRY(rw_chart_refline(ax, 1, d->v_crit_kmh, &st));
+        rw_chart_style sc = RW_CHART_STYLE_INIT;
+        sc.color = FIG_LIMIT;
+        sc.dash = RW_DASH_DASHED;
+        sc.line_width = 2;
+        sc.label = "nonlinear critical speed";
+        RW_CHECK(rw_chart_refline(ax, 1, d->v_crit_kmh, &sc));
     }
+    return 0;
+}
+
+int rw_figure_bifurcation(const char *png_path, const rw_fig_bifurcation_data *d)
+{
+    if (!d || d->n < 0 || (d->n > 0 && (!d->speed_kmh || !d->amplitude_mm || !d->alive)))
+        return RW_ERROR(RW_EINPUT, "bifurcation figure: %d points with NULL arrays", d ? d->n : -1);
+    int rc = 0;
+    rw_chart *ch = NULL;
+    double *xs = NULL, *ys = NULL;
+    int n = d->n;
+    xs = malloc(sizeof *xs * (size_t)(2 * n + 2));
+    ys = malloc(sizeof *ys * (size_t)(2 * n + 2));
+    if (!xs || !ys) {
+        rc = RW_ERROR(RW_ENOMEM, "bifurcation figure");
+        goto cleanup;
+    }
+    double vlo, vhi;
+    bif_speed_range(d, &vlo, &vhi);
+    const char *sub = "Bifurcation diagram of hunting (continuation of the limit cycle)";
+    char title[160];
+    if (!d->title && isfinite(d->mileage_km)) {
+        snprintf(title, sizeof title, "%s, after %.0f km", sub, d->mileage_km);
+        sub = title;
+    }
+    RW_TRY(new_chart(&ch, d->width_px, d->height_px, d->title, sub));
+    rw_chart_axes *ax;
+    RW_TRY(rw_chart_grid_axes(ch, &ax, 1, 1, 0, 0));
+    RW_TRY(rw_chart_axes_labels(ax, NULL, "speed [km/h]", "lateral amplitude of the leading wheelset [mm]"));
+    RW_TRY(bif_branches(ax, d, xs, ys));
+    RW_TRY(bif_reference_lines(ax, d, vlo, vhi));
     rw_chart_axes_xlim(ax, vlo - 0.03 * (vhi - vlo), vhi + 0.03 * (vhi - vlo));
     rw_chart_legend(ax, RW_LEGEND_AUTO);
     RW_TRY(rw_chart_save(ch, png_path));
