@@ -740,6 +740,47 @@ static void test_hash_stability(void **state)
     assert_true(rw_cfg_hash(NULL, NULL) == 14695981039346656037ULL);
 }
 
+/* An ENUM flagged RW_CFG_HASH_NAME hashes as a string key of the same name and text
+ * would: FNV-1a 64 over "law\0polach\0", computed here from the published constants. */
+typedef struct t_law {
+    int law;
+} t_law;
+static const rw_cfg_key law_name_keys[] = {
+    {.name = "law", .type = RW_CFG_ENUM, .def = "fastsim", .enum_names = law_names, .flags = RW_CFG_HASH_NAME,
+     .offset = offsetof(t_law, law), .help = "creep law"},
+};
+static const rw_cfg_schema law_name_schema = {
+    .name = "law", .size = sizeof(t_law), .keys = law_name_keys, .nkeys = RW_CFG_NKEYS(law_name_keys)};
+static const rw_cfg_key law_index_keys[] = {
+    {.name = "law", .type = RW_CFG_ENUM, .def = "fastsim", .enum_names = law_names,
+     .offset = offsetof(t_law, law), .help = "creep law"},
+};
+static const rw_cfg_schema law_index_schema = {
+    .name = "law", .size = sizeof(t_law), .keys = law_index_keys, .nkeys = RW_CFG_NKEYS(law_index_keys)};
+
+static void test_hash_enum_by_name(void **state)
+{
+    (void)state;
+    static const char bytes[] = "law\0polach"; /* with the terminating NUL: 11 bytes */
+    unsigned long long want = 14695981039346656037ULL;
+    for (size_t i = 0; i < sizeof bytes; i++) {
+        want ^= (unsigned char)bytes[i];
+        want *= 1099511628211ULL;
+    }
+    t_law a, b;
+    assert_int_equal(rw_cfg_load_string(&law_name_schema, "law: polach\n", "t.yaml", ".", NULL, 0, &a), 0);
+    assert_int_equal(a.law, 2);
+    assert_true(rw_cfg_hash(&law_name_schema, &a) == want);
+    /* by index, the same value hashes otherwise */
+    assert_int_equal(rw_cfg_load_string(&law_index_schema, "law: polach\n", "t.yaml", ".", NULL, 0, &b), 0);
+    assert_true(rw_cfg_hash(&law_index_schema, &b) != want);
+    assert_int_equal(rw_cfg_enum_index(law_names, "polach"), 2);
+    assert_int_equal(rw_cfg_enum_index(law_names, "linear"), 0);
+    assert_int_equal(rw_cfg_enum_index(law_names, "kalker"), -1);
+    assert_int_equal(rw_cfg_enum_index(law_names, NULL), -1);
+    assert_int_equal(rw_cfg_enum_index(NULL, "linear"), -1);
+}
+
 static void test_free_everything(void **state)
 {
     (void)state;
@@ -837,6 +878,7 @@ int main(void)
         cmocka_unit_test(test_second_document_and_empty),
         cmocka_unit_test(test_missing_top_file),
         cmocka_unit_test(test_hash_stability),
+        cmocka_unit_test(test_hash_enum_by_name),
         cmocka_unit_test(test_free_everything),
         cmocka_unit_test(test_print_help),
         cmocka_unit_test(test_edit_distance),

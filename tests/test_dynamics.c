@@ -146,7 +146,7 @@ static void test_klingel_wavelength(void **state)
     rw_vehicle *v = free_wheelset(1500, 700, r0, 0, 0);
     rw_line *L = simple_line(200, 0, 0, 0, 3.0);
     rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-    o.creep_law = "linear";
+    o.creep_law = RW_DYN_CREEP_LINEAR;
     o.sample_distance = 0.05;
     o.rtol = 1e-6;
     o.atol = 1e-9;
@@ -194,7 +194,7 @@ static void test_alignment_response(void **state)
     ip.amp_lateral = A;
     ip.amp_vertical = 0;
     rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-    o.creep_law = "linear";
+    o.creep_law = RW_DYN_CREEP_LINEAR;
     o.sample_distance = 0.05;
     o.rtol = 1e-6;
     o.atol = 1e-9;
@@ -271,7 +271,7 @@ static void test_gauge_variation(void **state)
     ip.amp_vertical = 0;
     ip.phase_lr = M_PI;
     rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-    o.creep_law = "linear";
+    o.creep_law = RW_DYN_CREEP_LINEAR;
     o.sample_distance = 0.05;
     o.rtol = 1e-6;
     o.atol = 1e-9;
@@ -308,7 +308,7 @@ static void test_pure_rolling_curving(void **state)
     rw_vehicle *v = free_wheelset(1500, 700, r0, 0, 2e4);
     rw_line *L = simple_line(20, R, 300, 0, 2.0);
     rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-    o.creep_law = "linear";
+    o.creep_law = RW_DYN_CREEP_LINEAR;
     o.sample_distance = 1;
     rw_dynamics *d = NULL;
     assert_int_equal(rw_dynamics_new(&d, v, L, NULL, &o), 0);
@@ -533,7 +533,7 @@ static void test_she_matches_creep_module(void **state)
     double fx[2];
     for (int law = 0; law < 2; law++) {
         rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-        o.creep_law = law ? "polach" : "she";
+        o.creep_law = law ? RW_DYN_CREEP_POLACH : RW_DYN_CREEP_SHE;
         rw_creep_params cp = RW_CREEP_PARAMS_INIT;
         o.creep_params = &cp;
         rw_dynamics *d = NULL;
@@ -759,35 +759,66 @@ static void test_replay(void **state)
     rw_profile_free(rail);
 }
 
-/* the YAML schema's defaults are RW_DYN_OPTIONS_INIT; units convert */
-static void test_options_schema(void **state)
+/* The `dynamics:` section: its defaults are the integrator's own (RW_DYN_OPTIONS_INIT),
+ * max_step is written in ms and y_range / y_step in mm; the creep law and the stepper
+ * are names, checked with a "did you mean". */
+static void test_config_schema(void **state)
 {
     (void)state;
-    rw_dyn_options o, ref = RW_DYN_OPTIONS_INIT;
-    memset(&o, 0, sizeof o);
-    assert_int_equal(rw_cfg_defaults(&rw_dyn_options_schema, &o), 0);
-    assert_close(o.sample_distance, ref.sample_distance, 1e-15, 0);
-    assert_string_equal(o.creep_law, ref.creep_law);
-    assert_string_equal(o.stepper, ref.stepper);
-    assert_close(o.rtol, ref.rtol, 1e-15, 0);
-    assert_close(o.atol, ref.atol, 1e-15, 0);
-    assert_close(o.h_max, ref.h_max, 1e-15, 0);
-    assert_close(o.v_min, ref.v_min, 1e-15, 0);
-    assert_close(o.E, ref.E, 1e-15, 0);
-    assert_close(o.y_stop, ref.y_stop, 1e-15, 0);
-    assert_close(o.k_stop, ref.k_stop, 1e-15, 0);
-    assert_close(o.k_rail, ref.k_rail, 1e-15, 0);
-    assert_close(o.c_rail, ref.c_rail, 1e-15, 0);
-    rw_cfg_free(&rw_dyn_options_schema, &o);
-    memset(&o, 0, sizeof o);
-    assert_int_equal(rw_cfg_load_string(&rw_dyn_options_schema, "k_rail: 20\ncreep_law: polach\n", "t.yaml", ".",
-                                        NULL, 0, &o), 0);
-    assert_close(o.k_rail, 2e7, 1e-15, 0);
-    assert_string_equal(o.creep_law, "polach");
-    rw_cfg_free(&rw_dyn_options_schema, &o);
-    memset(&o, 0, sizeof o);
-    assert_int_equal(rw_cfg_load_string(&rw_dyn_options_schema, "stepper: euler\n", "t.yaml", ".", NULL, 0, &o),
+    rw_dyn_config c;
+    rw_dyn_options ref = RW_DYN_OPTIONS_INIT;
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_defaults(&rw_dyn_config_schema, &c), 0);
+    assert_int_equal(c.creep_law, ref.creep_law);
+    assert_int_equal(c.stepper, ref.stepper);
+    assert_int_equal(c.contact_lead, ref.contact_lead);
+    assert_close(c.max_step, ref.h_max, 1e-15, 0);
+    assert_int_equal(c.segments, 1);
+    assert_string_equal(rw_dyn_creep_law_names[c.creep_law], "she");
+    assert_string_equal(rw_dyn_stepper_names[c.stepper], "msbdf");
+    /* every name of the dynamics is a law of creep.h */
+    for (int i = 0; i < RW_DYN_CREEP_COUNT; i++)
+        assert_non_null(rw_creep_law_find(rw_dyn_creep_law_names[i]));
+    assert_null(rw_dyn_creep_law_names[RW_DYN_CREEP_COUNT]);
+    assert_null(rw_dyn_stepper_names[RW_DYN_STEP_COUNT]);
+
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "max_step: 5\ny_range: 12\ncreep_law: polach\n"
+                                        "stepper: rk4\n", "t.yaml", ".", NULL, 0, &c), 0);
+    assert_close(c.max_step, 5e-3, 1e-15, 0);
+    assert_close(c.y_range, 12e-3, 1e-15, 0);
+    assert_int_equal(c.creep_law, RW_DYN_CREEP_POLACH);
+    assert_int_equal(c.stepper, RW_DYN_STEP_RK4);
+
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "stepper: euler\n", "t.yaml", ".", NULL, 0, &c),
                      RW_EINPUT);
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "creep_law: kalker\n", "t.yaml", ".", NULL, 0, &c),
+                     RW_EINPUT);
+    assert_non_null(strstr(rw_error_message(), "t.yaml:1:12: creep_law: unknown value 'kalker'"));
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "creep_law: polah\n", "t.yaml", ".", NULL, 0, &c),
+                     RW_EINPUT);
+    assert_non_null(strstr(rw_error_message(), "did you mean 'polach'?"));
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "max_step: 200\n", "t.yaml", ".", NULL, 0, &c),
+                     RW_EINPUT);
+
+    /* an index that is no law or stepper is refused by the integrator */
+    rw_vehicle *v = free_wheelset(1500, 700, 0.46, 0, 0);
+    rw_line *L = simple_line(20, 0, 0, 0, 3.0);
+    rw_dyn_options o = RW_DYN_OPTIONS_INIT;
+    rw_dynamics *d = NULL;
+    o.creep_law = RW_DYN_CREEP_COUNT;
+    assert_int_equal(rw_dynamics_new(&d, v, L, NULL, &o), RW_EINPUT);
+    assert_null(d);
+    o.creep_law = RW_DYN_CREEP_SHE;
+    o.stepper = -1;
+    assert_int_equal(rw_dynamics_new(&d, v, L, NULL, &o), RW_EINPUT);
+    assert_null(d);
+    rw_line_free(L);
+    rw_vehicle_free(v);
 }
 
 int main(void)
@@ -804,7 +835,7 @@ int main(void)
         cmocka_unit_test(test_she_matches_creep_module),
         cmocka_unit_test(test_flange_tip_running),
         cmocka_unit_test(test_replay),
-        cmocka_unit_test(test_options_schema),
+        cmocka_unit_test(test_config_schema),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -152,7 +152,7 @@ static void test_continuation_describing_function(void **state)
     assert_close(V_lin, V_hopf, 1e-3, 0);
 
     rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
-    dopt.creep_law = "linear";
+    dopt.creep_law = RW_DYN_CREEP_LINEAR;
     dopt.sample_distance = 0.25;
     dopt.k_rail = 0;
     rw_hunting_options o = RW_HUNTING_OPTIONS_INIT;

@@ -560,7 +560,7 @@ static void test_nonlinear_wheelset(void **state)
     rw_vehicle *v = suspended_wheelset(1500, 700, 0.46, 1e6, 1e6);
     rw_dyn_cone cone = {0.46, 0.1, 0.75, 1.0 / 0.3, 1.0 / 0.3};
     rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
-    dopt.creep_law = "linear";
+    dopt.creep_law = RW_DYN_CREEP_LINEAR;
     dopt.sample_distance = 0.25;
     dopt.k_rail = 0;
     rw_crit_options o = RW_CRIT_OPTIONS_INIT;

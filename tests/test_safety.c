@@ -645,7 +645,7 @@ static int run_case(rw_safety_params *p, double y_range, long fail_after, size_t
     rw_line *L = NULL;
     assert_int_equal(rw_line_new(&L, &lp), 0);
     rw_dyn_options o = RW_DYN_OPTIONS_INIT;
-    o.creep_law = "linear";
+    o.creep_law = RW_DYN_CREEP_LINEAR;
     o.sample_distance = 0.5;
     failing_cone fc = {{0.46, 0.1, 0.75, 1.0 / 0.3, 1.0 / 0.3}, 0, fail_after};
     if (fail_after < 0)

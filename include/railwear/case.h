@@ -11,6 +11,7 @@
 #include <stdio.h>
 
 #include "railwear/config.h"
+#include "railwear/dynamics.h"
 #include "railwear/indices.h"
 #include "railwear/line.h"
 #include "railwear/material.h"
@@ -57,18 +58,6 @@ typedef struct rw_case_campaign {
     char *report_wheel;       /* wheel reported first and compared with measurements */
 } rw_case_campaign;
 
-/* Dynamics options of a case (creep law, integration). */
-typedef struct rw_case_dynamics {
-    char *creep_law;          /* creep law name (creep.h) */
-    char *stepper;            /* GSL odeiv2 stepper name (dynamics.h) */
-    double max_step;          /* s */
-    double y_range;           /* m: geometry table from -y_range to +y_range */
-    double y_step;            /* m: geometry table spacing */
-    double run_length;        /* m of the line simulated from its start (0 = the whole line) */
-    int segments;             /* independent runs the line is cut into at stations, run in parallel */
-    int contact_lead;         /* rw_dyn_options.contact_lead */
-} rw_case_dynamics;
-
 typedef struct rw_case_output {
     int plots;                /* render the standard figures */
     int profiles_csv;         /* write every profile of every step */
@@ -87,7 +76,7 @@ typedef struct rw_case {
     rw_temperature_schedule temperature_schedule; /* ambient temperature over mileage or steps (000) */
     rw_update_options update;
     rw_case_campaign campaign;
-    rw_case_dynamics dynamics;
+    rw_dyn_config dynamics;   /* the dynamics options (dynamics.h) */
     rw_case_output output;
     rw_thermal_params thermal;  /* tread-brake heating (001 §3.3-3.4); off by default */
     rw_indices_config indices;  /* vehicle performance indices per wheel step (001 §5) */

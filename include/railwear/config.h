@@ -33,8 +33,10 @@ enum {
     RW_CFG_REQUIRED = 1u << 0, /* must be given (def is ignored) */
     RW_CFG_OPTIONAL = 1u << 1, /* may be absent; no default applied (SECTION: zero-filled,
                                   then its own defaults) */
-    RW_CFG_NOHASH = 1u << 2    /* cannot change a result (checks, reporting): left out of
+    RW_CFG_NOHASH = 1u << 2,   /* cannot change a result (checks, reporting): left out of
                                   rw_cfg_hash, so --resume and the run cache accept a change */
+    RW_CFG_HASH_NAME = 1u << 3 /* ENUM: rw_cfg_hash takes its name, not its index (a key that
+                                  was a string keeps its hash, and runs made before resume) */
 };
 
 struct rw_cfg_schema;
@@ -97,6 +99,9 @@ int rw_cfg_defaults(const rw_cfg_schema *schema, void *out);
 size_t rw_cfg_edit_distance(const char *a, const char *b);
 
 void rw_cfg_free(const rw_cfg_schema *schema, void *obj);
+
+/* Index of `name` in the NULL-terminated `names` of an ENUM key, -1 when absent. */
+int rw_cfg_enum_index(const char *const *names, const char *name);
 
 /* Print the schema as text (--help-config) or Markdown (docs/config.md). */
 void rw_cfg_print_help(FILE *out, const rw_cfg_schema *schema, int markdown);

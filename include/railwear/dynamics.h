@@ -45,11 +45,38 @@
 #include "railwear/vehicle.h"
 #include "railwear/wrgeom.h"
 
+/* Global creep-force laws of the dynamics (creep.h), in the order of
+ * rw_dyn_creep_law_names. */
+typedef enum {
+    RW_DYN_CREEP_LINEAR = 0,
+    RW_DYN_CREEP_SHE,
+    RW_DYN_CREEP_POLACH,
+    RW_DYN_CREEP_FASTSIM,
+    RW_DYN_CREEP_COUNT
+} rw_dyn_creep_law;
+
+/* GSL odeiv2 steppers, in the order of rw_dyn_stepper_names; rk4 runs with the
+ * fixed step h_max. */
+typedef enum {
+    RW_DYN_STEP_MSBDF = 0,
+    RW_DYN_STEP_RK4IMP,
+    RW_DYN_STEP_RK2IMP,
+    RW_DYN_STEP_BSIMP,
+    RW_DYN_STEP_RKF45,
+    RW_DYN_STEP_RKCK,
+    RW_DYN_STEP_RK8PD,
+    RW_DYN_STEP_RK4,
+    RW_DYN_STEP_COUNT
+} rw_dyn_stepper;
+
+/* Their names (as in the YAML, in creep.h and in the outputs), NULL-terminated. */
+extern const char *const rw_dyn_creep_law_names[];
+extern const char *const rw_dyn_stepper_names[];
+
 typedef struct rw_dyn_options {
     double sample_distance; /* m between contact-state samples (0.5) */
-    const char *creep_law;  /* name in creep.h: "she" (default), "linear", "polach", "fastsim" */
-    const char *stepper;    /* GSL odeiv2 stepper: "msbdf" (default), "rk4imp", "rk2imp", "bsimp",
-                               "rkf45", "rkck", "rk8pd", "rk4" */
+    int creep_law;          /* rw_dyn_creep_law (she) */
+    int stepper;            /* rw_dyn_stepper (msbdf) */
     double rtol, atol;      /* error control on the state (1e-3, 1e-5: m, rad, m/s, rad/s) */
     double h_init;          /* first step, s (1e-4) */
     double h_max;           /* largest step, s (0.02); also the fixed step of "rk4" */
@@ -80,15 +107,27 @@ typedef struct rw_dyn_options {
 #define RW_DYN_SUB_SAMPLE_MIN 1e-3
 
 #define RW_DYN_OPTIONS_INIT                                                                   \
-    { 0.5, "she", "msbdf", 1e-3, 1e-5, 1e-4, 0.02, 0.5, 2.1e11, 0.28, 20.0, 0.0, 0.0, 0.02, \
+    { 0.5, RW_DYN_CREEP_SHE, RW_DYN_STEP_MSBDF, 1e-3, 1e-5, 1e-4, 0.02, 0.5, 2.1e11, 0.28, 20.0, 0.0, 0.0, 0.02, \
       1e8, NULL, 4e7, 1e5, 0.0, 1 }
 
-/* YAML schema of the options (a case's `dynamics:` section); strings are
- * owned by the loaded struct (free with rw_cfg_free(&rw_dyn_options_schema, &o)).
- * creep_params stays NULL.  Units: sample_distance m, h_init / h_max s, v_min m/s,
- * E GPa, temperature deg C, s_start / s_end m, y_stop mm, k_stop MN/m,
- * k_rail MN/m, c_rail kN s/m. */
-extern const rw_cfg_schema rw_dyn_options_schema;
+/* The `dynamics:` section of a case (rw_dyn_config_schema): what a user chooses
+ * about the dynamic runs.  The campaign gives the integrator creep_law, stepper,
+ * max_step (as h_max) and contact_lead, builds the contact-geometry tables over
+ * -y_range..+y_range, and cuts the line's first run_length metres into segments
+ * runs; the other rw_dyn_options keep RW_DYN_OPTIONS_INIT or come from the
+ * campaign and the materials. */
+typedef struct rw_dyn_config {
+    int contact_lead;   /* rw_dyn_options.contact_lead */
+    int creep_law;      /* rw_dyn_creep_law */
+    int stepper;        /* rw_dyn_stepper */
+    double max_step;    /* s: rw_dyn_options.h_max (YAML ms) */
+    double y_range;     /* m: geometry tables from -y_range to +y_range (YAML mm) */
+    double y_step;      /* m: geometry table spacing (YAML mm) */
+    double run_length;  /* m of the line simulated from its start (0 = the whole line) */
+    int segments;       /* independent runs the line is cut into at stations, run in parallel */
+} rw_dyn_config;
+
+extern const rw_cfg_schema rw_dyn_config_schema;
 
 /* Flange tip of a wheel for flange-tip running over crossings (004 §5.1). */
 typedef struct rw_dyn_flange_tip {
@@ -247,13 +286,6 @@ int rw_dynamics_set_rail_compliance(rw_dynamics *dyn, double k_rail, double c_ra
  * (rw_irregularity_set_mirror).  The integrator builds its own object from p (one
  * per thread); p NULL or type none: smooth rails. */
 int rw_dynamics_set_irregularity(rw_dynamics *dyn, const rw_irregularity_params *p, double mirror_length);
-
-/* Names of the available steppers, NULL-terminated. */
-extern const char *const rw_dyn_stepper_names[];
-
-/* RW_EINPUT naming `where` unless `stepper` is one of rw_dyn_stepper_names and
- * `creep_law` one of rw_creep_laws. */
-int rw_dyn_check_names(const char *stepper, const char *creep_law, const char *where);
 
 /* RW_EINPUT naming `where` unless sub_sample_distance is 0 or >= RW_DYN_SUB_SAMPLE_MIN. */
 int rw_dyn_check_sub_sample(double sub_sample_distance, const char *where);

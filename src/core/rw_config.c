@@ -216,6 +216,14 @@ static const char *closest(const char *word, const char *const *cands, size_t n,
     return bestd <= limit ? best : NULL;
 }
 
+int rw_cfg_enum_index(const char *const *names, const char *name)
+{
+    for (int i = 0; names && name && names[i]; i++)
+        if (strcmp(name, names[i]) == 0)
+            return i;
+    return -1;
+}
+
 static const rw_cfg_key *find_key(const rw_cfg_schema *s, const char *name, size_t len)
 {
     for (size_t i = 0; i < s->nkeys; i++)
@@ -879,11 +887,11 @@ static int apply_value(cfg_ctx *ctx, yaml_document_t *doc, yaml_node_t *node, co
             CFG_FAIL(ctx, node, kpath, "expected one of the names (%s), got %s", hint, got);
         }
         const char *v = (const char *)node->data.scalar.value;
-        for (int i = 0; k->enum_names && k->enum_names[i]; i++)
-            if (strcmp(v, k->enum_names[i]) == 0) {
-                *(int *)field(obj, k->offset) = i;
-                return 0;
-            }
+        int i = rw_cfg_enum_index(k->enum_names, v);
+        if (i >= 0) {
+            *(int *)field(obj, k->offset) = i;
+            return 0;
+        }
         enum_hint(k, v, hint, sizeof hint);
         CFG_FAIL(ctx, node, kpath, "unknown value '%s'; %s", v, hint);
     }
@@ -1526,9 +1534,15 @@ static void hash_obj(unsigned long long *h, const rw_cfg_schema *s, const void *
         case RW_CFG_DOUBLE:
             hash_double(h, *(const double *)(base + k->offset));
             break;
+        case RW_CFG_ENUM:
+            if (k->flags & RW_CFG_HASH_NAME) {
+                const char *str = k->enum_names[*(const int *)(base + k->offset)];
+                fnv(h, str, strlen(str) + 1);
+                break;
+            }
+            /* fall through */
         case RW_CFG_INT:
-        case RW_CFG_BOOL:
-        case RW_CFG_ENUM: {
+        case RW_CFG_BOOL: {
             long long v = *(const int *)(base + k->offset);
             fnv(h, &v, sizeof v);
             break;

@@ -33,8 +33,9 @@
 #define G_ACC 9.80665
 #define MAXP RW_WRGEOM_MAX_POINTS
 
-const char *const rw_dyn_stepper_names[] = {"msbdf", "rk4imp", "rk2imp", "bsimp", "rkf45",
-                                            "rkck", "rk8pd", "rk4", NULL};
+const char *const rw_dyn_creep_law_names[RW_DYN_CREEP_COUNT + 1] = {"linear", "she", "polach", "fastsim", NULL};
+const char *const rw_dyn_stepper_names[RW_DYN_STEP_COUNT + 1] = {"msbdf", "rk4imp", "rk2imp", "bsimp", "rkf45",
+                                                                 "rkck", "rk8pd", "rk4", NULL};
 
 enum { LAW_LINEAR, LAW_SHE, LAW_TABLE };
 
@@ -94,7 +95,6 @@ struct rw_dynamics {
     rw_fastsim_ws *ws;
     const rw_creep_law *law_tab;
     int law;
-    char law_name[32], stepper_name[32];
     rw_elastic el;
     size_t nb, np, ne, nstate;
     body_rt *bodies;
@@ -138,24 +138,6 @@ struct rw_dyn_record {
 
 /* ---- options schema -------------------------------------------------------------------- */
 
-#define OK_(nm, field, u, sc, lo, hi, df, hlp)                                                      \
-    {.name = nm, .type = RW_CFG_DOUBLE, .unit = u, .scale = sc, .min = lo, .max = hi, .def = df,    \
-     .offset = offsetof(rw_dyn_options, field), .help = hlp}
-
-int rw_dyn_check_names(const char *stepper, const char *creep_law, const char *where)
-{
-    int known = 0;
-    for (const char *const *s = rw_dyn_stepper_names; *s; s++)
-        known |= stepper && strcmp(*s, stepper) == 0;
-    if (!known)
-        return RW_ERROR(RW_EINPUT, "%s: stepper '%s' unknown (msbdf, rk4imp, rk2imp, bsimp, rkf45, rkck, rk8pd, rk4)",
-                        where, stepper ? stepper : "");
-    if (!creep_law || !rw_creep_law_find(creep_law))
-        return RW_ERROR(RW_EINPUT, "%s: creep law '%s' unknown (linear, she, polach, fastsim)", where,
-                        creep_law ? creep_law : "");
-    return 0;
-}
-
 int rw_dyn_check_sub_sample(double sub_sample_distance, const char *where)
 {
     if (!(sub_sample_distance == 0 || sub_sample_distance >= RW_DYN_SUB_SAMPLE_MIN))
@@ -164,46 +146,37 @@ int rw_dyn_check_sub_sample(double sub_sample_distance, const char *where)
     return 0;
 }
 
-static int options_validate(void *obj, const char *where)
-{
-    const rw_dyn_options *o = obj;
-    RW_CHECK(rw_dyn_check_names(o->stepper, o->creep_law, where));
-    RW_CHECK(rw_dyn_check_sub_sample(o->sub_sample_distance, where));
-    if (o->s_end > 0 && o->s_end <= o->s_start)
-        return RW_ERROR(RW_EINPUT, "%s: s_end must be above s_start", where);
-    return 0;
-}
-
-static const rw_cfg_key option_keys[] = {
-    OK_("sample_distance", sample_distance, "m", 1, 0.001, 100, "0.5", "travel between contact-state samples"),
-    {.name = "creep_law", .type = RW_CFG_STRING, .def = "she", .offset = offsetof(rw_dyn_options, creep_law),
-     .help = "creep force law: linear | she | polach | fastsim"},
-    {.name = "stepper", .type = RW_CFG_STRING, .def = "msbdf", .offset = offsetof(rw_dyn_options, stepper),
-     .help = "GSL odeiv2 stepper: msbdf | rk4imp | rk2imp | bsimp | rkf45 | rkck | rk8pd | rk4"},
-    OK_("rtol", rtol, NULL, 1, 1e-8, 0.1, "1e-3", "relative error tolerance"),
-    OK_("atol", atol, NULL, 1, 1e-12, 1e-2, "1e-5", "absolute error tolerance (m, rad, m/s, rad/s)"),
-    OK_("h_init", h_init, "s", 1, 1e-8, 1, "1e-4", "first step"),
-    OK_("h_max", h_max, "s", 1, 1e-6, 1, "0.02", "largest step (fixed step of rk4)"),
-    OK_("v_min", v_min, "m/s", 1, 0.01, 10, "0.5", "speed floor in the creepage denominators"),
-    OK_("E", E, "GPa", 1e9, 50, 400, "210", "Young modulus of wheel and rail"),
-    OK_("nu", nu, NULL, 1, 0, 0.5, "0.28", "Poisson ratio"),
-    OK_("temperature", temperature, "deg C", 1, -60, 1000, "20", "wheel temperature reported in the states"),
-    OK_("s_start", s_start, "m", 1, 0, 1e7, "0", "start of the run along the line"),
-    OK_("s_end", s_end, "m", 1, 0, 1e7, "0", "end of the run (0: end of the line)"),
-    OK_("y_stop", y_stop, "mm", 1e-3, 1, 200, "20", "lateral stop of the wheelsets"),
-    OK_("k_stop", k_stop, "MN/m", 1e6, 0.1, 1e4, "100", "stiffness of that stop"),
-    OK_("k_rail", k_rail, "MN/m", 1e6, 0, 1e4, "40", "lateral rail-head compliance under a wheel (0: rigid)"),
-    OK_("c_rail", c_rail, "kN s/m", 1e3, 0, 1e5, "100", "damping of the rail-head compliance"),
-    OK_("sub_sample_distance", sub_sample_distance, "m", 1, 0, 100, "0",
-        "0: the integrator lands on every sample; > 0: it takes its own steps, and sample intervals with "
-        "shorter steps are sampled at sub-intervals of this length"),
-    {.name = "contact_lead", .type = RW_CFG_BOOL, .def = "true", .offset = offsetof(rw_dyn_options, contact_lead),
-     .help = "lateral creepage with the contact lead of a yawed wheel (false: without, for comparisons)"},
+/* creep_law and stepper are hashed by name: the configuration hash of a case (run.json,
+ * --resume) does not depend on the order of the names. */
+static const rw_cfg_key config_keys[] = {
+    {.name = "contact_lead", .type = RW_CFG_BOOL, .def = "true", .offset = offsetof(rw_dyn_config, contact_lead),
+     .help = "the lateral creepage of a yawed wheel includes its contact lead (false: without it, for the "
+             "wear-rate budget of docs/validation.md)"},
+    {.name = "creep_law", .type = RW_CFG_ENUM, .enum_names = rw_dyn_creep_law_names, .def = "she",
+     .flags = RW_CFG_HASH_NAME, .offset = offsetof(rw_dyn_config, creep_law),
+     .help = "global creep-force law of the dynamics (creep.h)"},
+    {.name = "stepper", .type = RW_CFG_ENUM, .enum_names = rw_dyn_stepper_names, .def = "msbdf",
+     .flags = RW_CFG_HASH_NAME, .offset = offsetof(rw_dyn_config, stepper),
+     .help = "GSL odeiv2 stepper (rk4: fixed steps of max_step)"},
+    {.name = "max_step", .type = RW_CFG_DOUBLE, .unit = "ms", .scale = 1e-3, .min = 0.001, .max = 100, .def = "20",
+     .offset = offsetof(rw_dyn_config, max_step), .help = "largest integration step"},
+    {.name = "y_range", .type = RW_CFG_DOUBLE, .unit = "mm", .scale = 1e-3, .min = 1, .max = 40, .def = "14",
+     .offset = offsetof(rw_dyn_config, y_range),
+     .help = "contact-geometry tables cover lateral shifts -y_range..+y_range"},
+    {.name = "y_step", .type = RW_CFG_DOUBLE, .unit = "mm", .scale = 1e-3, .min = 0.005, .max = 1, .def = "0.1",
+     .offset = offsetof(rw_dyn_config, y_step), .help = "contact-geometry table spacing"},
+    {.name = "run_length", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 1e7, .def = "0",
+     .offset = offsetof(rw_dyn_config, run_length),
+     .help = "simulate only the first run_length metres of the line (0 = the whole line; short runs for tests)"},
+    {.name = "segments", .type = RW_CFG_INT, .min = 1, .max = 64, .def = "1",
+     .offset = offsetof(rw_dyn_config, segments),
+     .help = "cut the run at the stations nearest to equal shares of the line into this many independent "
+             "runs, each starting at rest centred on the track; they run in parallel on the threads "
+             "(results depend on this number, not on the thread count)"},
 };
 
-const rw_cfg_schema rw_dyn_options_schema = {
-    .name = "dynamics", .size = sizeof(rw_dyn_options), .keys = option_keys, .nkeys = RW_CFG_NKEYS(option_keys),
-    .validate = options_validate};
+const rw_cfg_schema rw_dyn_config_schema = {
+    .name = "dynamics", .size = sizeof(rw_dyn_config), .keys = config_keys, .nkeys = RW_CFG_NKEYS(config_keys)};
 
 /* ---- geometry sources ---------------------------------------------------------------- */
 
@@ -514,34 +487,32 @@ int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *lin
     d->opt = opt ? *opt : def;
     d->veh = veh;
     d->line = line;
-    if (!d->opt.creep_law)
-        d->opt.creep_law = "she";
-    if (!d->opt.stepper)
-        d->opt.stepper = "msbdf";
-    snprintf(d->law_name, sizeof d->law_name, "%s", d->opt.creep_law);
-    snprintf(d->stepper_name, sizeof d->stepper_name, "%s", d->opt.stepper);
-    d->opt.creep_law = d->law_name;
-    d->opt.stepper = d->stepper_name;
     if (!(d->opt.sample_distance > 0) || !(d->opt.rtol > 0) || !(d->opt.h_max > 0) || !(d->opt.v_min > 0)) {
         rc = RW_ERROR(RW_EINPUT, "dynamics: sample_distance, rtol, h_max, v_min must be > 0");
         goto cleanup;
     }
     RW_TRY(rw_dyn_check_sub_sample(d->opt.sub_sample_distance, "dynamics"));
-    RW_TRY(rw_dyn_check_names(d->opt.stepper, d->opt.creep_law, "dynamics"));
+    if (!(d->opt.creep_law >= 0 && d->opt.creep_law < RW_DYN_CREEP_COUNT) ||
+        !(d->opt.stepper >= 0 && d->opt.stepper < RW_DYN_STEP_COUNT)) {
+        rc = RW_ERROR(RW_EINPUT, "dynamics: creep law %d or stepper %d is not an rw_dyn_creep_law / rw_dyn_stepper",
+                      d->opt.creep_law, d->opt.stepper);
+        goto cleanup;
+    }
     rw_creep_params cp = RW_CREEP_PARAMS_INIT;
     d->cpar = d->opt.creep_params ? *d->opt.creep_params : cp;
-    if (strcmp(d->opt.creep_law, "linear") == 0) {
+    if (d->opt.creep_law == RW_DYN_CREEP_LINEAR) {
         d->law = LAW_LINEAR;
-    } else if (strcmp(d->opt.creep_law, "she") == 0) {
+    } else if (d->opt.creep_law == RW_DYN_CREEP_SHE) {
         d->law = LAW_SHE;
     } else {
         d->law = LAW_TABLE;
-        d->law_tab = rw_creep_law_find(d->opt.creep_law);
+        d->law_tab = rw_creep_law_find(rw_dyn_creep_law_names[d->opt.creep_law]);
         if (!d->law_tab) {
-            rc = RW_ERROR(RW_EINPUT, "dynamics: unknown creep law '%s'", d->opt.creep_law);
+            rc = RW_ERROR(RW_EINPUT, "dynamics: creep law '%s' is not in creep.h",
+                          rw_dyn_creep_law_names[d->opt.creep_law]);
             goto cleanup;
         }
-        if (strcmp(d->opt.creep_law, "fastsim") == 0 && !d->cpar.ws) {
+        if (d->opt.creep_law == RW_DYN_CREEP_FASTSIM && !d->cpar.ws) {
             d->ws = rw_fastsim_ws_new(20, 20);
             if (!d->ws) {
                 rc = RW_ERROR(RW_ENOMEM, "dynamics: fastsim workspace");
@@ -1254,16 +1225,18 @@ static int gsl_jac(double t, const double y[], double *dfdy, double dfdt[], void
     return GSL_SUCCESS;
 }
 
-static const gsl_odeiv2_step_type *stepper_type(const char *name)
+static const gsl_odeiv2_step_type *stepper_type(int stepper)
 {
-    if (!strcmp(name, "msbdf")) return gsl_odeiv2_step_msbdf;
-    if (!strcmp(name, "rk4imp")) return gsl_odeiv2_step_rk4imp;
-    if (!strcmp(name, "rk2imp")) return gsl_odeiv2_step_rk2imp;
-    if (!strcmp(name, "bsimp")) return gsl_odeiv2_step_bsimp;
-    if (!strcmp(name, "rkf45")) return gsl_odeiv2_step_rkf45;
-    if (!strcmp(name, "rkck")) return gsl_odeiv2_step_rkck;
-    if (!strcmp(name, "rk8pd")) return gsl_odeiv2_step_rk8pd;
-    return gsl_odeiv2_step_rk4;
+    switch (stepper) {
+    case RW_DYN_STEP_MSBDF: return gsl_odeiv2_step_msbdf;
+    case RW_DYN_STEP_RK4IMP: return gsl_odeiv2_step_rk4imp;
+    case RW_DYN_STEP_RK2IMP: return gsl_odeiv2_step_rk2imp;
+    case RW_DYN_STEP_BSIMP: return gsl_odeiv2_step_bsimp;
+    case RW_DYN_STEP_RKF45: return gsl_odeiv2_step_rkf45;
+    case RW_DYN_STEP_RKCK: return gsl_odeiv2_step_rkck;
+    case RW_DYN_STEP_RK8PD: return gsl_odeiv2_step_rk8pd;
+    default: return gsl_odeiv2_step_rk4;
+    }
 }
 
 /* ---- sampling -------------------------------------------------------------------------- */
@@ -1688,7 +1661,7 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
     double w0 = wall_seconds();
     clock_t c0 = clock();
     gsl_odeiv2_system sys = {gsl_rhs, gsl_jac, d->nstate, d};
-    int fixed = strcmp(d->opt.stepper, "rk4") == 0;
+    int fixed = d->opt.stepper == RW_DYN_STEP_RK4;
     gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_y_new(&sys, stepper_type(d->opt.stepper), d->opt.h_init,
                                                            d->opt.atol, d->opt.rtol);
     if (!drv)

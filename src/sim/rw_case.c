@@ -101,44 +101,6 @@ static const rw_cfg_schema campaign_schema = {
     .nkeys = RW_CFG_NKEYS(campaign_keys), .validate = campaign_validate,
 };
 
-static const rw_cfg_key dynamics_keys[] = {
-    {.name = "contact_lead", .type = RW_CFG_BOOL, .def = "true", .offset = offsetof(rw_case_dynamics, contact_lead),
-     .help = "the lateral creepage of a yawed wheel includes its contact lead (false: without it, for the "
-             "wear-rate budget of docs/validation.md)"},
-    {.name = "creep_law", .type = RW_CFG_STRING, .def = "she", .offset = offsetof(rw_case_dynamics, creep_law),
-     .help = "global creep-force law of the dynamics: linear, she, polach, fastsim"},
-    {.name = "stepper", .type = RW_CFG_STRING, .def = "msbdf", .offset = offsetof(rw_case_dynamics, stepper),
-     .help = "GSL odeiv2 stepper: msbdf, rk4imp, rk2imp, bsimp, rkf45, rkck, rk8pd, rk4"},
-    {.name = "max_step", .type = RW_CFG_DOUBLE, .unit = "ms", .scale = 1e-3, .min = 0.001, .max = 100, .def = "20",
-     .offset = offsetof(rw_case_dynamics, max_step), .help = "largest integration step"},
-    {.name = "y_range", .type = RW_CFG_DOUBLE, .unit = "mm", .scale = 1e-3, .min = 1, .max = 40, .def = "14",
-     .offset = offsetof(rw_case_dynamics, y_range),
-     .help = "contact-geometry tables cover lateral shifts -y_range..+y_range"},
-    {.name = "y_step", .type = RW_CFG_DOUBLE, .unit = "mm", .scale = 1e-3, .min = 0.005, .max = 1, .def = "0.1",
-     .offset = offsetof(rw_case_dynamics, y_step), .help = "contact-geometry table spacing"},
-    {.name = "run_length", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 1e7, .def = "0",
-     .offset = offsetof(rw_case_dynamics, run_length),
-     .help = "simulate only the first run_length metres of the line (0 = the whole line; short runs for tests)"},
-    {.name = "segments", .type = RW_CFG_INT, .min = 1, .max = 64, .def = "1",
-     .offset = offsetof(rw_case_dynamics, segments),
-     .help = "cut the run at the stations nearest to equal shares of the line into this many independent "
-             "runs, each starting at rest centred on the track; they run in parallel on the threads "
-             "(results depend on this number, not on the thread count)"},
-};
-
-/* The names are strings handed to the dynamics; check them at load time so that
- * --check reports them with the other errors. */
-static int dynamics_validate(void *obj, const char *where)
-{
-    const rw_case_dynamics *d = obj;
-    return rw_dyn_check_names(d->stepper, d->creep_law, where);
-}
-
-static const rw_cfg_schema dynamics_schema = {
-    .name = "dynamics", .size = sizeof(rw_case_dynamics), .keys = dynamics_keys,
-    .nkeys = RW_CFG_NKEYS(dynamics_keys), .validate = dynamics_validate,
-};
-
 static const rw_cfg_key output_keys[] = {
     {.name = "plots", .type = RW_CFG_BOOL, .def = "true", .offset = offsetof(rw_case_output, plots),
      .help = "render the standard figures to plots/*.png"},
@@ -180,7 +142,8 @@ static const rw_cfg_key case_keys[] = {
      .help = "profile update: smoothing, resampling, guards"},
     {.name = "campaign", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, campaign), .sub = &campaign_schema,
      .help = "discrete wheel and rail steps"},
-    {.name = "dynamics", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, dynamics), .sub = &dynamics_schema,
+    {.name = "dynamics", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, dynamics),
+     .sub = &rw_dyn_config_schema,
      .help = "vehicle dynamics options"},
     {.name = "output", .type = RW_CFG_SECTION, .offset = offsetof(rw_case, output), .sub = &output_schema,
      .help = "what the run writes besides summary.json"},

@@ -106,11 +106,16 @@ check "unknown key (--set)" 2 "$rw" --check config/florence_tram.yaml --set camp
 has "unknown key (--set)" "wheel_stepz"
 
 # names handed to the dynamics are checked by --check, with the file position
-check "unknown stepper (--check)" 2 "$rw" --check config/florence_tram.yaml --set dynamics.stepper=rk9
-has "unknown stepper (--check)" "stepper 'rk9' unknown"
-has "unknown stepper (--check)" "florence_tram.yaml:"
+printf 'segments: 1\nstepper: rk9\n' > "$tmp/dynamics.yaml"
+check "unknown stepper (--check)" 2 "$rw" --check config/florence_tram.yaml --set "dynamics=$tmp/dynamics.yaml"
+has "unknown stepper (--check)" "$tmp/dynamics.yaml:2:10: dynamics.stepper: unknown value 'rk9'; allowed: msbdf,"
+has "unknown stepper (--check)" "did you mean 'rk4'?"
 check "unknown creep law (--check)" 2 "$rw" --check config/florence_tram.yaml --set dynamics.creep_law=kalkr
-has "unknown creep law (--check)" "creep law 'kalkr' unknown (linear, she, polach, fastsim)"
+has "unknown creep law (--check)" "dynamics.creep_law: unknown value 'kalkr'; allowed: linear, she, polach, fastsim"
+check "misspelt creep law" 2 "$rw" --check config/florence_tram.yaml --set dynamics.creep_law=polah
+has "misspelt creep law" "dynamics.creep_law: unknown value 'polah'; allowed: linear, she, polach, fastsim; did you mean 'polach'?"
+check "misspelt stepper" 2 "$rw" --check config/florence_tram.yaml --set dynamics.stepper=rk45
+has "misspelt stepper" "dynamics.stepper: unknown value 'rk45'; allowed: msbdf, rk4imp, rk2imp, bsimp, rkf45, rkck, rk8pd, rk4; did you mean 'rkf45'?"
 check "sub-sample distance below 1 mm" 2 "$rw" --check config/florence_tram.yaml --set campaign.sub_sample_distance=1e-6
 has "sub-sample distance below 1 mm" "sub_sample_distance 1e-06 m must be 0 (off) or at least 0.001 m"
 

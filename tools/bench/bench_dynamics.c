@@ -104,7 +104,8 @@ static int run_case(const bench_case *bc, const rw_dyn_options *o, int cone)
     rw_line_statistics(L, share);
     printf("%-6s %-26s %-8s %-7s | %7.1f m %7.1f s run (%6.1f s with dwell) | wall %6.3f s cpu %6.3f s | RTF %6.1f (cpu %6.1f) | "
            "rhs %8zu jac %6zu steps %7zu (%zu failed) | states %8zu | geometry table %.2f s\n",
-           bc->name, cone ? "cone lambda 0.05" : "wrgeom table", o->stepper, o->creep_law, s->distance,
+           bc->name, cone ? "cone lambda 0.05" : "wrgeom table", rw_dyn_stepper_names[o->stepper],
+           rw_dyn_creep_law_names[o->creep_law], s->distance,
            s->sim_time, rw_line_total_time(L), s->wall_time, s->cpu_time, s->sim_time / s->wall_time,
            s->sim_time / s->cpu_time, s->rhs_evals,
            s->jac_evals, s->steps, s->failed_steps, k.n, t_geo);
@@ -135,8 +136,10 @@ int main(int argc, char **argv)
     const char *want[8];
     int nwant = 0;
     for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--stepper") && i + 1 < argc) o.stepper = argv[++i];
-        else if (!strcmp(argv[i], "--law") && i + 1 < argc) o.creep_law = argv[++i];
+        if (!strcmp(argv[i], "--stepper") && i + 1 < argc)
+            o.stepper = rw_cfg_enum_index(rw_dyn_stepper_names, argv[++i]);
+        else if (!strcmp(argv[i], "--law") && i + 1 < argc)
+            o.creep_law = rw_cfg_enum_index(rw_dyn_creep_law_names, argv[++i]);
         else if (!strcmp(argv[i], "--hmax") && i + 1 < argc) o.h_max = atof(argv[++i]);
         else if (!strcmp(argv[i], "--rtol") && i + 1 < argc) o.rtol = atof(argv[++i]);
         else if (!strcmp(argv[i], "--atol") && i + 1 < argc) o.atol = atof(argv[++i]);

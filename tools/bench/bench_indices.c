@@ -121,7 +121,8 @@ int main(int argc, char **argv)
                m.nws, m.lambda, m.f11, m.f22, m.ky1, m.kpsi1, m.kpsi2, m.cpsi2, Vl, Vl * 3.6, fl);
     }
 
-    dopt.creep_law = getenv("RW_CRIT_CREEP") ? getenv("RW_CRIT_CREEP") : "she";
+    if (getenv("RW_CRIT_CREEP"))
+        dopt.creep_law = rw_cfg_enum_index(rw_dyn_creep_law_names, getenv("RW_CRIT_CREEP"));
     dopt.sample_distance = 0.25;
     o.dyn = &dopt;
     o.v_lo = argc > 5 ? atof(argv[4]) : 40;
@@ -160,8 +161,8 @@ int main(int argc, char **argv)
                        hr->points[k].alive ? "cycle" : "no cycle", hr->points[k].failed ? " (run failed)" : "");
             printf("continuation critical speed (%s, start %.1f m/s, y0 %.1f mm, step %.2f m/s, %.0f m per run): "
                    "%.2f m/s (%.0f km/h); no cycle at %.2f; %d runs, %.1f s\n",
-                   dopt.creep_law, ho.v_start, ho.y0 * 1e3, ho.v_step, ho.length, hr->V, hr->V * 3.6, hr->v_dead,
-                   hr->runs, hr->wall_time);
+                   rw_dyn_creep_law_names[dopt.creep_law], ho.v_start, ho.y0 * 1e3, ho.v_step, ho.length, hr->V,
+                   hr->V * 3.6, hr->v_dead, hr->runs, hr->wall_time);
         }
         free(hr);
         goto cleanup;
@@ -169,8 +170,8 @@ int main(int argc, char **argv)
     RW_TRY(rw_crit_speed(&cr, v, tables, &o));
     printf("nonlinear critical speed (%s, y0 %.1f mm, %.0f m per run): %.2f m/s (%.0f km/h); "
            "stable %.2f, unstable %.2f; %d runs, %.1f s\n",
-           dopt.creep_law, o.y0 * 1e3, o.length, cr.V, cr.V * 3.6, cr.v_stable, cr.v_unstable,
-           cr.runs, cr.wall_time);
+           rw_dyn_creep_law_names[dopt.creep_law], o.y0 * 1e3, o.length, cr.V, cr.V * 3.6, cr.v_stable,
+           cr.v_unstable, cr.runs, cr.wall_time);
 cleanup:
     if (rc < 0)
         fprintf(stderr, "bench_indices: %s\n", rw_error_message());
