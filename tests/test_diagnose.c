@@ -273,10 +273,6 @@ static void test_catalogue(void **state)
         const rw_effect *e = rw_effects_get(i);
         assert_non_null(e->name);
         assert_ptr_equal(rw_effects_find(e->name), e);
-        if (e->kind == RW_EFFECT_UNAVAILABLE) {
-            assert_non_null(e->reason);
-            continue;
-        }
         avail++;
         assert_true(e->lo <= e->hi);
         assert_non_null(e->zone);

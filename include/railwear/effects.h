@@ -3,9 +3,8 @@
  * Each entry is a feature the model already has, reached through configuration
  * overrides (the same key paths as --set): a switch, one parameter with a range
  * that the search fits, and the signature the effect leaves on the measured
- * quantities (zone of the wheel profile, trend over mileage, quantity).  Effects
- * the model does not have are listed with kind RW_EFFECT_UNAVAILABLE and the
- * reason, so that a report can say they were not tried.  docs/diagnose.md. */
+ * quantities (zone of the wheel profile, trend over mileage, quantity).
+ * docs/diagnose.md. */
 #ifndef RAILWEAR_EFFECTS_H
 #define RAILWEAR_EFFECTS_H
 
@@ -15,8 +14,7 @@
 
 typedef enum {
     RW_EFFECT_CONTINUOUS = 0,  /* one parameter fitted over [lo, hi] */
-    RW_EFFECT_SWITCH = 1,      /* on/off only (value 1 = on) */
-    RW_EFFECT_UNAVAILABLE = 2  /* not in the model; `reason` says why */
+    RW_EFFECT_SWITCH = 1       /* on/off only (value 1 = on) */
 } rw_effect_kind;
 
 typedef struct rw_effect {
@@ -30,7 +28,7 @@ typedef struct rw_effect {
     const char *zone;        /* signature: zone of the wheel profile */
     const char *trend;       /* signature: trend over mileage */
     const char *quantity;    /* signature: quantities that move */
-    const char *reason;      /* UNAVAILABLE: why; otherwise when it is not applicable */
+    const char *reason;      /* when it is not applicable (rw_effect_state) */
 } rw_effect;
 
 #define RW_EFFECT_MAX_OVERRIDES 64
@@ -54,8 +52,8 @@ double rw_effect_base_value(const rw_effect *e, const rw_case *c);
  * on a line without crossings); `why` (may be NULL) receives a short reason. */
 int rw_effect_state(const rw_effect *e, const rw_case *c, char *why, size_t why_size);
 /* The overrides that switch the effect on with parameter `value` in case `c`
- * (appended to out).  RW_EINPUT when the value is outside [lo, hi] or the effect is
- * unavailable. */
+ * (appended to out).  RW_EINPUT when the value is outside [lo, hi] or the effect
+ * cannot act on `c`. */
 int rw_effect_overrides_for(rw_effect_overrides *out, const rw_effect *e, const rw_case *c, double value);
 
 /* Where the schema `root` mounts a section of schema `target` (depth first, nested

@@ -91,10 +91,6 @@ static void list_effects(FILE *fp)
 {
     for (size_t i = 0; i < rw_effects_count(); i++) {
         const rw_effect *e = rw_effects_get(i);
-        if (e->kind == RW_EFFECT_UNAVAILABLE) {
-            fprintf(fp, "%-22s not available: %s\n", e->name, e->reason);
-            continue;
-        }
         fprintf(fp, "%-22s %s\n%22s parameter %s in [%g, %g] %s; sets %s\n%22s signature: %s; %s; %s\n", e->name,
                 e->title, "", e->param, e->lo, e->hi, e->unit, e->paths, "", e->zone, e->trend, e->quantity);
     }

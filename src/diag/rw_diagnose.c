@@ -1584,10 +1584,6 @@ static int screen_candidates(search *S, rw_diagnose_result *out, cand_work *work
         cd->value = cd->rss = cd->rms = cd->aicc = cd->delta_aicc = NAN;
         cd->base_value = rw_effect_base_value(e, S->c);
         int st = rw_effect_state(e, S->c, cd->note, sizeof cd->note);
-        if (e->kind == RW_EFFECT_UNAVAILABLE) {
-            cd->status = RW_CAND_UNAVAILABLE;
-            continue;
-        }
         if (st < 0) {
             cd->status = RW_CAND_NOT_APPLICABLE;
             continue;

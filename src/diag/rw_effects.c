@@ -224,10 +224,6 @@ static void say(char *why, size_t n, const char *s)
 int rw_effect_state(const rw_effect *e, const rw_case *c, char *why, size_t why_size)
 {
     say(why, why_size, "");
-    if (e->kind == RW_EFFECT_UNAVAILABLE) {
-        say(why, why_size, e->reason);
-        return -1;
-    }
     switch (index_of(e)) {
     case E_FRICTION:
         return 0; /* the level itself is always open to the fit */
@@ -338,8 +334,8 @@ static int hrtemp_overrides(rw_effect_overrides *o)
 
 int rw_effect_overrides_for(rw_effect_overrides *out, const rw_effect *e, const rw_case *c, double value)
 {
-    if (!e || e->kind == RW_EFFECT_UNAVAILABLE)
-        return RW_ERROR(RW_EINPUT, "effect '%s' is not available in the model", e ? e->name : "?");
+    if (!e)
+        return RW_ERROR(RW_EINPUT, "no effect given");
     if (!(value >= e->lo - 1e-12 && value <= e->hi + 1e-12))
         return RW_ERROR(RW_EINPUT, "effect '%s': %s = %g is outside its range [%g, %g]", e->name, e->param, value,
                         e->lo, e->hi);

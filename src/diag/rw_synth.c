@@ -28,16 +28,11 @@ int rw_synth_parse_effect(const char *text, const rw_effect **out_effect, double
     if (!e) {
         char list[1024] = "";
         for (size_t i = 0; i < rw_effects_count(); i++) {
-            const rw_effect *x = rw_effects_get(i);
-            if (x->kind == RW_EFFECT_UNAVAILABLE)
-                continue;
             strncat(list, i ? ", " : "", sizeof list - strlen(list) - 1);
-            strncat(list, x->name, sizeof list - strlen(list) - 1);
+            strncat(list, rw_effects_get(i)->name, sizeof list - strlen(list) - 1);
         }
         return RW_ERROR(RW_EINPUT, "unknown effect '%s' (known: %s)", name, list);
     }
-    if (e->kind == RW_EFFECT_UNAVAILABLE)
-        return RW_ERROR(RW_EINPUT, "effect '%s' is not in the model: %s", name, e->reason);
     double v = 1.0;
     if (eq) {
         char *end = NULL;
