@@ -653,6 +653,54 @@ static void test_override_errors(void **state)
     assert_msg_has("speed: expected a number in km/h, got no value");
 }
 
+/* One override on `text` fails with exactly `msg` and leaves nothing behind. */
+static void assert_set_fails(const char *text, const char *set, const char *msg)
+{
+    t_case c;
+    const char *sets[] = {set};
+    assert_int_equal(load_str_set(text, sets, 1, &c), RW_EINPUT);
+    assert_string_equal(rw_error_message(), msg);
+    assert_true(all_zero(&c, sizeof c));
+}
+
+/* Every stage of an override path: malformed segments, indices on keys that are no
+ * lists, items of a list of numbers (set, appended, out of range), items of a list of
+ * mappings past its end. */
+static void test_override_path_stages(void **state)
+{
+    (void)state;
+    const char *text = "name: x\nvehicle: {mass: 3}\nsections: [{length: 1}, {length: 2}]\n";
+    assert_set_fails(text, "vehicle..mass=1", "--set vehicle..mass=1: malformed key path (empty or overlong name)");
+    assert_set_fails(text, "sections[x]=1",
+                     "--set sections[x]=1: malformed key path: expected a non-negative index after '['");
+    assert_set_fails(text, "sections[1=1", "--set sections[1=1: malformed key path: expected ']' after the index");
+    assert_set_fails(text, "vehicle.=1", "--set vehicle.=1: malformed key path: trailing '.'");
+    assert_set_fails(text, "vehicle.mass[0]=3",
+                     "--set vehicle.mass[0]=3: vehicle.mass: is a number, not a list; remove '[0]'");
+    assert_set_fails(text, "vehicle.stiffness[0].x=1",
+                     "--set vehicle.stiffness[0].x=1: vehicle.stiffness[0]: is a list of numbers; nothing is "
+                     "below its items");
+    assert_set_fails(text, "vehicle.stiffness[3]=1",
+                     "--set vehicle.stiffness[3]=1: vehicle.stiffness[3]: index 3 is out of range: the list has "
+                     "2 items");
+    assert_set_fails(text, "vehicle.stiffness[0]=2000",
+                     "--set vehicle.stiffness[0]=2000: vehicle.stiffness[0]: value 2000 MN/m is out of range "
+                     "[0, 1000] MN/m");
+    assert_set_fails(text, "sections[2].radius=30",
+                     "--set sections[2].radius=30: sections[2]: index 2 is out of range: the list has 2 items; "
+                     "to add one, set the whole item to a mapping (e.g. --set 'a[3]={x: 1}')");
+    /* the default [10, 20] MN/m gains a third number; the item set last keeps its length */
+    t_case c;
+    const char *append[] = {"vehicle.stiffness[2]=30", "sections[1]={radius: 50}"};
+    assert_int_equal(load_str_set(text, append, 2, &c), 0);
+    assert_int_equal(c.vehicle.nstiffness, 3);
+    assert_close(c.vehicle.stiffness[0], 10e6, 1e-15, 0);
+    assert_close(c.vehicle.stiffness[2], 30e6, 1e-15, 0);
+    assert_close(c.sections[1].radius, 50, 0, 0);
+    assert_close(c.sections[1].length, 2, 0, 0);
+    rw_cfg_free(&case_schema, &c);
+}
+
 static void test_parse_override(void **state)
 {
     (void)state;
@@ -872,6 +920,7 @@ int main(void)
         cmocka_unit_test(test_override_strings_verbatim),
         cmocka_unit_test(test_override_list_index),
         cmocka_unit_test(test_override_errors),
+        cmocka_unit_test(test_override_path_stages),
         cmocka_unit_test(test_parse_override),
         cmocka_unit_test(test_validator_location),
         cmocka_unit_test(test_optional_section_validated_only_when_given),

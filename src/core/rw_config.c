@@ -1183,6 +1183,138 @@ static int literal_doc(yaml_document_t *doc, const char *text, yaml_scalar_style
     return 0;
 }
 
+/* The value of an override as a one-node document: string keys take the text after
+ * '=' as written ("a: b" is not a mapping there); "key=" is the empty string.  On
+ * failure nothing is left to delete. */
+static int override_value(cfg_ctx *ctx, const rw_cfg_schema *root, const rw_cfg_override *ov,
+                          const char *set_text, yaml_document_t *doc, yaml_node_t **vnode)
+{
+    int rc;
+    const rw_cfg_key *target = schema_lookup(root, ov->path);
+    if (target && (target->type == RW_CFG_STRING || (target->type == RW_CFG_PATH && ov->value[0])))
+        rc = literal_doc(doc, ov->value, YAML_SINGLE_QUOTED_SCALAR_STYLE, vnode);
+    else
+        rc = parse_doc(ctx, set_text, ov->value, strlen(ov->value), doc, vnode);
+    if (rc < 0 || *vnode)
+        return rc;
+    /* "key=" sets a string key to ""; anything else needs a value */
+    yaml_document_delete(doc);
+    return literal_doc(doc, "", YAML_PLAIN_SCALAR_STYLE, vnode);
+}
+
+/* Item i of a list of numbers set to the override's value; i == count appends one. */
+static int override_number_item(cfg_ctx *ctx, yaml_node_t *vnode, const rw_cfg_key *k, void *obj, size_t i,
+                                int last, const char *ip, const char *set_text)
+{
+    size_t *count = field(obj, k->count_offset);
+    double **vals = field(obj, k->offset);
+    if (!last)
+        return RW_ERROR(RW_EINPUT, "%s: %s: is a list of numbers; nothing is below its items", set_text, ip);
+    if (i > *count)
+        return RW_ERROR(RW_EINPUT, "%s: %s: index %zu is out of range: the list has %zu items%s", set_text, ip, i,
+                        *count, *count ? "" : " (use [0] to start it)");
+    double v;
+    RW_CHECK(parse_number(ctx, vnode, k, ip, 0, &v));
+    if (i == *count) {
+        double *nv = realloc(*vals, (*count + 1) * sizeof *nv);
+        if (!nv)
+            return RW_ERROR(RW_ENOMEM, "out of memory");
+        *vals = nv;
+        (*count)++;
+    }
+    (*vals)[i] = v * key_scale(k);
+    return 0;
+}
+
+/* Item i of a list of mappings: the override's value applied to it when it is the
+ * last segment (i == count appends a new item from its defaults), else *next is
+ * the item the walk goes on into. */
+static int override_list_item(cfg_ctx *ctx, yaml_document_t *doc, yaml_node_t *vnode, const rw_cfg_key *k,
+                              void *obj, size_t i, int last, const char *ip, const char *set_text, void **next)
+{
+    size_t *count = field(obj, k->count_offset);
+    void **items = field(obj, k->offset);
+    *next = NULL;
+    if (i > *count || (i == *count && !last))
+        return RW_ERROR(RW_EINPUT, "%s: %s: index %zu is out of range: the list has %zu item%s%s", set_text, ip,
+                        i, *count, *count == 1 ? "" : "s",
+                        i == *count ? "; to add one, set the whole item to a mapping "
+                                      "(e.g. --set 'a[3]={x: 1}')"
+                                    : "");
+    if (i == *count) {
+        void *ni = realloc(*items, (*count + 1) * k->sub->size);
+        if (!ni)
+            return RW_ERROR(RW_ENOMEM, "out of memory");
+        *items = ni;
+        memset((char *)ni + i * k->sub->size, 0, k->sub->size);
+        (*count)++;
+        void *it = (char *)ni + i * k->sub->size;
+        RW_CHECK(defaults_obj(ctx, k->sub, it, ip));
+        return apply_struct(ctx, doc, vnode, k->sub, it, ip, 1);
+    }
+    void *it = (char *)*items + i * k->sub->size;
+    if (last)
+        return apply_struct(ctx, doc, vnode, k->sub, it, ip, 0);
+    *next = it;
+    return 0;
+}
+
+/* Walk the override's key path through sections and list items from `root` and
+ * apply the value at its end. */
+static int override_walk(cfg_ctx *ctx, yaml_document_t *doc, yaml_node_t *vnode, const rw_cfg_schema *root,
+                         void *out, const char *path, const char *set_text)
+{
+    const rw_cfg_schema *s = root;
+    void *obj = out;
+    const char *p = path;
+    char kpath[KP_MAX] = "";
+    while (*p) {
+        char name[128], kp[KP_MAX];
+        long idx = -1;
+        RW_CHECK(next_segment(&p, name, sizeof name, &idx, set_text));
+        kp_join(kp, sizeof kp, kpath, name);
+        const rw_cfg_key *k = find_key(s, name, strlen(name));
+        if (!k) {
+            char hint[1024];
+            key_hint(s, name, hint, sizeof hint);
+            return RW_ERROR(RW_EINPUT, "%s: %s: unknown key '%s'%s", set_text, kp, name, hint);
+        }
+        int last = *p == '\0';
+        if (idx >= 0) {
+            if (k->type != RW_CFG_LIST && k->type != RW_CFG_DOUBLE_LIST)
+                return RW_ERROR(RW_EINPUT, "%s: %s: is a %s, not a list; remove '[%ld]'", set_text, kp,
+                                type_name(k->type), idx);
+            char ip[KP_MAX];
+            kp_index(ip, sizeof ip, kp, (size_t)idx);
+            if (k->type == RW_CFG_DOUBLE_LIST)
+                return override_number_item(ctx, vnode, k, obj, (size_t)idx, last, ip, set_text);
+            void *item;
+            RW_CHECK(override_list_item(ctx, doc, vnode, k, obj, (size_t)idx, last, ip, set_text, &item));
+            if (!item)
+                return 0;
+            s = k->sub;
+            obj = item;
+            snprintf(kpath, sizeof kpath, "%s", ip);
+            continue;
+        }
+        if (last)
+            return apply_node(ctx, doc, vnode, k, obj, kp);
+        if (k->type == RW_CFG_LIST)
+            return RW_ERROR(RW_EINPUT, "%s: %s: is a list; give an item index, e.g. %s[0].%s", set_text, kp, kp,
+                            p);
+        if (k->type != RW_CFG_SECTION)
+            return RW_ERROR(RW_EINPUT, "%s: %s: is a %s and has no keys below it", set_text, kp,
+                            type_name(k->type));
+        if (!loc_find(ctx, kp))
+            RW_CHECK(loc_record(ctx, kp, set_text));
+        s = k->sub;
+        obj = field(obj, k->offset);
+        snprintf(kpath, sizeof kpath, "%s", kp);
+    }
+    return 0;
+}
+
+/* One --set override: its value document, then the walk to its key. */
 static int apply_override(cfg_ctx *ctx, const rw_cfg_schema *root, void *out, const rw_cfg_override *ov)
 {
     char set_text[LOC_MAX];
@@ -1191,142 +1323,11 @@ static int apply_override(cfg_ctx *ctx, const rw_cfg_schema *root, void *out, co
     ctx->file = set_text;
     yaml_document_t doc;
     yaml_node_t *vnode = NULL;
-    int rc;
-    /* String keys take the text after '=' as written ("a: b" is not a mapping there). */
-    const rw_cfg_key *target = schema_lookup(root, ov->path);
-    if (target && (target->type == RW_CFG_STRING || (target->type == RW_CFG_PATH && ov->value[0])))
-        rc = literal_doc(&doc, ov->value, YAML_SINGLE_QUOTED_SCALAR_STYLE, &vnode);
-    else
-        rc = parse_doc(ctx, set_text, ov->value, strlen(ov->value), &doc, &vnode);
-    if (rc < 0) {
-        ctx->set_text = NULL;
-        return rc;
-    }
-    if (!vnode) {
-        /* "key=" sets a string key to ""; anything else needs a value */
+    int rc = override_value(ctx, root, ov, set_text, &doc, &vnode);
+    if (rc == 0) {
+        rc = override_walk(ctx, &doc, vnode, root, out, ov->path, set_text);
         yaml_document_delete(&doc);
-        if (!yaml_document_initialize(&doc, NULL, NULL, NULL, 1, 1)) {
-            ctx->set_text = NULL;
-            return RW_ERROR(RW_ENOMEM, "out of memory");
-        }
-        int id = yaml_document_add_scalar(&doc, NULL, (yaml_char_t *)"", 0, YAML_PLAIN_SCALAR_STYLE);
-        vnode = id ? yaml_document_get_node(&doc, id) : NULL;
-        if (!vnode) {
-            rc = RW_ERROR(RW_ENOMEM, "out of memory");
-            goto cleanup;
-        }
     }
-    const rw_cfg_schema *s = root;
-    void *obj = out;
-    const char *p = ov->path;
-
-    char kpath[KP_MAX] = "";
-    while (*p) {
-        char name[128], kp[KP_MAX];
-        long idx = -1;
-        RW_TRY(next_segment(&p, name, sizeof name, &idx, set_text));
-        kp_join(kp, sizeof kp, kpath, name);
-        const rw_cfg_key *k = find_key(s, name, strlen(name));
-        if (!k) {
-            char hint[1024];
-            key_hint(s, name, hint, sizeof hint);
-            rc = RW_ERROR(RW_EINPUT, "%s: %s: unknown key '%s'%s", set_text, kp, name, hint);
-            goto cleanup;
-        }
-        int last = *p == '\0';
-        if (idx >= 0) {
-            if (k->type != RW_CFG_LIST && k->type != RW_CFG_DOUBLE_LIST) {
-                rc = RW_ERROR(RW_EINPUT, "%s: %s: is a %s, not a list; remove '[%ld]'", set_text, kp,
-                              type_name(k->type), idx);
-                goto cleanup;
-            }
-            size_t *count = field(obj, k->count_offset);
-            size_t i = (size_t)idx;
-            char ip[KP_MAX];
-            kp_index(ip, sizeof ip, kp, i);
-            if (k->type == RW_CFG_DOUBLE_LIST) {
-                if (!last) {
-                    rc = RW_ERROR(RW_EINPUT, "%s: %s: is a list of numbers; nothing is below its items",
-                                  set_text, ip);
-                    goto cleanup;
-                }
-                double **vals = field(obj, k->offset);
-                if (i > *count) {
-                    rc = RW_ERROR(RW_EINPUT, "%s: %s: index %zu is out of range: the list has %zu items%s",
-                                  set_text, ip, i, *count, *count ? "" : " (use [0] to start it)");
-                    goto cleanup;
-                }
-                double v;
-                RW_TRY(parse_number(ctx, vnode, k, ip, 0, &v));
-                if (i == *count) {
-                    double *nv = realloc(*vals, (*count + 1) * sizeof *nv);
-                    if (!nv) {
-                        rc = RW_ERROR(RW_ENOMEM, "out of memory");
-                        goto cleanup;
-                    }
-                    *vals = nv;
-                    (*count)++;
-                }
-                (*vals)[i] = v * key_scale(k);
-                goto cleanup;
-            }
-            void **items = field(obj, k->offset);
-            if (i > *count || (i == *count && !last)) {
-                rc = RW_ERROR(RW_EINPUT,
-                              "%s: %s: index %zu is out of range: the list has %zu item%s%s", set_text, ip,
-                              i, *count, *count == 1 ? "" : "s",
-                              i == *count ? "; to add one, set the whole item to a mapping "
-                                            "(e.g. --set 'a[3]={x: 1}')"
-                                          : "");
-                goto cleanup;
-            }
-            if (i == *count) {
-                void *ni = realloc(*items, (*count + 1) * k->sub->size);
-                if (!ni) {
-                    rc = RW_ERROR(RW_ENOMEM, "out of memory");
-                    goto cleanup;
-                }
-                *items = ni;
-                memset((char *)ni + i * k->sub->size, 0, k->sub->size);
-                (*count)++;
-                void *it = (char *)ni + i * k->sub->size;
-                RW_TRY(defaults_obj(ctx, k->sub, it, ip));
-                rc = apply_struct(ctx, &doc, vnode, k->sub, it, ip, 1);
-                goto cleanup;
-            }
-            void *it = (char *)*items + i * k->sub->size;
-            if (last) {
-                rc = apply_struct(ctx, &doc, vnode, k->sub, it, ip, 0);
-                goto cleanup;
-            }
-            s = k->sub;
-            obj = it;
-            snprintf(kpath, sizeof kpath, "%s", ip);
-            continue;
-        }
-        if (last) {
-            rc = apply_node(ctx, &doc, vnode, k, obj, kp);
-            goto cleanup;
-        }
-        if (k->type == RW_CFG_LIST) {
-            rc = RW_ERROR(RW_EINPUT, "%s: %s: is a list; give an item index, e.g. %s[0].%s", set_text, kp,
-                          kp, p);
-            goto cleanup;
-        }
-        if (k->type != RW_CFG_SECTION) {
-            rc = RW_ERROR(RW_EINPUT, "%s: %s: is a %s and has no keys below it", set_text, kp,
-                          type_name(k->type));
-            goto cleanup;
-        }
-        if (!loc_find(ctx, kp))
-            RW_TRY(loc_record(ctx, kp, set_text));
-        s = k->sub;
-        obj = field(obj, k->offset);
-        snprintf(kpath, sizeof kpath, "%s", kp);
-    }
-
-cleanup:
-    yaml_document_delete(&doc);
     ctx->set_text = NULL;
     return rc;
 }
