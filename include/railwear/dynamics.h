@@ -69,7 +69,7 @@ typedef enum {
     RW_DYN_STEP_COUNT
 } rw_dyn_stepper;
 
-/* Their names (as in the YAML, in creep.h and in the outputs), NULL-terminated. */
+/* Their names (as in the YAML and in creep.h), NULL-terminated. */
 extern const char *const rw_dyn_creep_law_names[];
 extern const char *const rw_dyn_stepper_names[];
 
@@ -79,7 +79,7 @@ typedef struct rw_dyn_options {
     int stepper;            /* rw_dyn_stepper (msbdf) */
     double rtol, atol;      /* error control on the state (1e-3, 1e-5: m, rad, m/s, rad/s) */
     double h_init;          /* first step, s (1e-4) */
-    double h_max;           /* largest step, s (0.02); also the fixed step of "rk4" */
+    double h_max;           /* largest step, s (0.02); also the fixed step of RW_DYN_STEP_RK4 */
     double v_min;           /* m/s: speeds below count as v_min in the creepages (0.5) */
     double E, nu;           /* wheel and rail steel: Young modulus Pa (2.1e11), Poisson (0.28) */
     double temperature;     /* reported wheel temperature, deg C (20) */
@@ -107,8 +107,8 @@ typedef struct rw_dyn_options {
 #define RW_DYN_SUB_SAMPLE_MIN 1e-3
 
 #define RW_DYN_OPTIONS_INIT                                                                   \
-    { 0.5, RW_DYN_CREEP_SHE, RW_DYN_STEP_MSBDF, 1e-3, 1e-5, 1e-4, 0.02, 0.5, 2.1e11, 0.28, 20.0, 0.0, 0.0, 0.02, \
-      1e8, NULL, 4e7, 1e5, 0.0, 1 }
+    { 0.5, RW_DYN_CREEP_SHE, RW_DYN_STEP_MSBDF, 1e-3, 1e-5, 1e-4, 0.02, 0.5, 2.1e11, 0.28, 20.0, \
+      0.0, 0.0, 0.02, 1e8, NULL, 4e7, 1e5, 0.0, 1 }
 
 /* The `dynamics:` section of a case (rw_dyn_config_schema): what a user chooses
  * about the dynamic runs.  The campaign gives the integrator creep_law, stepper,
