@@ -13,15 +13,25 @@ typedef struct counted {
     double fail_at;  /* an error where x exceeds this */
 } counted;
 
-static int square_minus_2(void *arg, double x, double *f)
+/* x^2 - 2 or x^3 - 2 */
+static int power_minus_2(counted *c, double x, double *f, int cube)
 {
-    counted *c = arg;
     c->calls++;
     c->last = x;
     if (x > c->fail_at)
         return RW_ERROR(RW_ENUMERIC, "beyond %g", c->fail_at);
-    *f = x * x - 2;
+    *f = cube ? x * x * x - 2 : x * x - 2;
     return 0;
+}
+
+static int square_minus_2(void *arg, double x, double *f)
+{
+    return power_minus_2(arg, x, f, 0);
+}
+
+static int cube_minus_2(void *arg, double x, double *f)
+{
+    return power_minus_2(arg, x, f, 1);
 }
 
 static int parabola(void *arg, double x, double *f)
@@ -64,6 +74,57 @@ static void test_root_outcomes(void **state)
     rw_error_clear();
 }
 
+static int cos_minus_x(void *arg, double x, double *f)
+{
+    counted *c = arg;
+    c->calls++;
+    c->last = x;
+    *f = cos(x) - x;
+    return 0;
+}
+
+/* Illinois: the cube root of 2 and the Dottie number (cos x = x, 0.739085133215160...),
+ * to the residual tolerance asked for and, with that off, to the bracket width. */
+static void test_illinois(void **state)
+{
+    (void)state;
+    counted c = {0, NAN, INFINITY};
+    rw_bracket_tol tol = {.ftol = 1e-12, .max_iter = 100};
+    double x, f;
+    assert_int_equal(rw_root_illinois(cube_minus_2, &c, 0, -2, 2, 6, &tol, &x, &f), RW_BRACKET_CONVERGED);
+    assert_true(fabs(f) <= 1e-12 && f == x * x * x - 2 && c.last == x);
+    assert_true(fabs(x - cbrt(2.0)) < 1e-12 / 4.7); /* |f'| = 3 x^2 > 4.7 at the root */
+    assert_true(c.calls < 20); /* the halving keeps the convergence superlinear */
+    counted d = {0, NAN, INFINITY};
+    tol = (rw_bracket_tol){.xabs = 1e-15, .max_iter = 200};
+    assert_int_equal(rw_root_illinois(cos_minus_x, &d, 1, cos(1.0) - 1, 0, 1, &tol, &x, &f), RW_BRACKET_CONVERGED);
+    assert_true(fabs(x - 0.7390851332151607) < 4e-16 && d.last == x);
+}
+
+static void test_illinois_outcomes(void **state)
+{
+    (void)state;
+    counted c = {0, NAN, INFINITY};
+    rw_bracket_tol tol = {.ftol = 1e-14, .max_iter = 3};
+    double x, f;
+    assert_int_equal(rw_root_illinois(cube_minus_2, &c, 0, -2, 2, 6, &tol, &x, &f), RW_BRACKET_MAXITER);
+    assert_true(c.calls == 3 && c.last == x && f == x * x * x - 2 && fabs(f) > 1e-14);
+    /* no iteration: the upper end comes back */
+    tol.max_iter = 0;
+    assert_int_equal(rw_root_illinois(cube_minus_2, &c, 0, -2, 2, 6, &tol, &x, &f), RW_BRACKET_MAXITER);
+    assert_true(x == 2 && f == 6 && c.calls == 3);
+    /* the error of f stops the search, with its message */
+    /* a bad bracket is refused without a call */
+    assert_int_equal(rw_root_illinois(cube_minus_2, &c, 1.5, 1.375, 2, 6, &tol, &x, &f), RW_BRACKET_NONE);
+    assert_int_equal(c.calls, 3);
+    counted bad = {0, NAN, 0.4};
+    tol.max_iter = 100;
+    assert_int_equal(rw_root_illinois(cube_minus_2, &bad, 0, -2, 2, 6, &tol, &x, &f), RW_ENUMERIC);
+    assert_int_equal(bad.calls, 1);
+    assert_non_null(strstr(rw_error_message(), "beyond 0.4"));
+    rw_error_clear();
+}
+
 static void test_min(void **state)
 {
     (void)state;
@@ -85,6 +146,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_root),
         cmocka_unit_test(test_root_outcomes),
+        cmocka_unit_test(test_illinois),
+        cmocka_unit_test(test_illinois_outcomes),
         cmocka_unit_test(test_min),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -5,6 +5,8 @@
 #ifndef RAILWEAR_ROOTS_H
 #define RAILWEAR_ROOTS_H
 
+#include <math.h>
+
 /* f at x into *fx; 0 or a negative RW_E* code. */
 typedef int (*rw_fn1)(void *ctx, double x, double *fx);
 
@@ -27,5 +29,48 @@ int rw_root_brent(rw_fn1 f, void *ctx, double lo, double hi, const rw_bracket_to
  * The bracket does not shrink below about 1e-8 |x| (GSL's step floor). */
 int rw_min_brent(rw_fn1 f, void *ctx, const double x[3], const double fx[3], const rw_bracket_tol *tol,
                  double *xmin, double *fmin);
+
+/* Illinois method (modified regula falsi; Dowell & Jarratt 1971, docs/references.md)
+ * on a bracket [a, b] with fa, fb of opposite signs (else RW_BRACKET_NONE, f not
+ * called): the secant point replaces the end of its sign, and the value kept at
+ * the other end is halved when that end is kept twice running.  Stops after the
+ * evaluation where |f| <= tol->ftol, or where the bracket the point came from was
+ * narrower than tol->xabs (tol->xrel is not used); f was last called at *x, *fx.
+ * Returns RW_BRACKET_CONVERGED, RW_BRACKET_MAXITER (after tol->max_iter
+ * evaluations, *x the last; with none, *x = b) or the error of f.  Inline so that
+ * a kernel's f can be inlined too; it does not allocate. */
+static inline int rw_root_illinois(rw_fn1 f, void *ctx, double a, double fa, double b, double fb,
+                                   const rw_bracket_tol *tol, double *x, double *fx)
+{
+    int side = 0; /* -1: b was replaced last, 1: a was */
+    *x = b;
+    *fx = fb;
+    if ((fa > 0 && fb > 0) || (fa < 0 && fb < 0))
+        return RW_BRACKET_NONE;
+    for (int it = 0; it < tol->max_iter; it++) {
+        double c = (a * fb - b * fa) / (fb - fa), fc = NAN;
+        int rc = f(ctx, c, &fc);
+        *x = c;
+        if (rc < 0)
+            return rc;
+        *fx = fc;
+        if (fabs(fc) <= tol->ftol || fabs(b - a) < tol->xabs)
+            return RW_BRACKET_CONVERGED;
+        if ((fc > 0) == (fb > 0)) {
+            b = c;
+            fb = fc;
+            if (side == -1)
+                fa *= 0.5;
+            side = -1;
+        } else {
+            a = c;
+            fa = fc;
+            if (side == 1)
+                fb *= 0.5;
+            side = 1;
+        }
+    }
+    return RW_BRACKET_MAXITER;
+}
 
 #endif

@@ -776,6 +776,19 @@ static int spin_residual(const rw_dynamics *d, cpoint **pts, int n, double eps, 
     return 0;
 }
 
+typedef struct spin_ctx {
+    const rw_dynamics *d;
+    cpoint **pts;
+    int n;
+    double target, V;
+} spin_ctx;
+
+static int spin_f(void *arg, double eps, double *g)
+{
+    const spin_ctx *c = arg;
+    return spin_residual(c->d, c->pts, c->n, eps, c->target, c->V, g);
+}
+
 static int solve_spin(const rw_dynamics *d, cpoint **pts, int n, double target, double V)
 {
     double sf = 0, sfx = 0, muN = 0;
@@ -837,25 +850,10 @@ static int solve_spin(const rw_dynamics *d, cpoint **pts, int n, double target, 
         return 0;
     if ((g1 > 0) == (g0 > 0))
         return spin_residual(d, pts, n, e1, target, V, &g1);   /* saturated: keep the last */
-    /* Illinois */
-    int side = 0;
-    for (int it = 0; it < 100; it++) {
-        double e = (e0 * g1 - e1 * g0) / (g1 - g0), g;
-        RW_CHECK(spin_residual(d, pts, n, e, target, V, &g));
-        if (fabs(g) <= tol || fabs(e1 - e0) < 1e-15)
-            return 0;
-        if ((g > 0) == (g1 > 0)) {
-            e1 = e;
-            g1 = g;
-            if (side == -1) g0 *= 0.5;
-            side = -1;
-        } else {
-            e0 = e;
-            g0 = g;
-            if (side == 1) g1 *= 0.5;
-            side = 1;
-        }
-    }
+    spin_ctx sc = {d, pts, n, target, V};
+    rw_bracket_tol bt = {.xabs = 1e-15, .ftol = tol, .max_iter = 100};
+    double e, g;
+    RW_CHECK(rw_root_illinois(spin_f, &sc, e0, g0, e1, g1, &bt, &e, &g));
     return 0;
 }
 
@@ -1468,7 +1466,11 @@ static void probe_shift(shift_ctx *c, double g0, double max_shift, shift_probe *
 }
 
 /* The root in the bracket of the probes by the Illinois method; 0 when it fails
- * (bracketed cleared where the contact cannot be evaluated). */
+ * (bracketed cleared where the contact cannot be evaluated).  Not rw_root_illinois:
+ * the secant point is written b - gb (b - a) / (gb - ga), the kept end is halved
+ * from the first step and the 1 um width is tested after the update; in the same
+ * arithmetic as the spin's the accepted shifts move by up to 0.7 um and a run with
+ * wear sub-steps changes (florence one way, 3 sub-steps: 422.83 -> 423.85 km). */
 static int refine_shift(shift_ctx *c, shift_probe *pr, double tol, double *x)
 {
     double a = pr->a, ga = pr->ga, b = pr->b, gb = pr->gb;
