@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "railwear/case.h"
@@ -476,6 +477,56 @@ static void test_synth_parse(void **state)
     assert_close(v, 1.0, 0, 0);
 }
 
+static void write_text(const char *path, const char *text)
+{
+    FILE *fp = fopen(path, "w");
+    assert_non_null(fp);
+    fputs(text, fp);
+    fclose(fp);
+}
+
+/* The model series from a run's summary.json and wear.csv: the numbers written there,
+ * zone maxima and means by hand; malformed JSON names the file, line and column. */
+static void test_model_series_read(void **state)
+{
+    (void)state;
+    char dir[512], path[700];
+    assert_int_equal(rw_test_mkdtemp(dir, sizeof dir), 0);
+    snprintf(path, sizeof path, "%s/steps", dir);
+    assert_int_equal(mkdir(path, 0755), 0);
+    snprintf(path, sizeof path, "%s/steps/r01_w02", dir);
+    assert_int_equal(mkdir(path, 0755), 0);
+    snprintf(path, sizeof path, "%s/steps/r01_w02/wear.csv", dir);
+    write_text(path, "s_mm,y_mm,z_mm,zone,wear_w_mm\n0,0,0,0,0.1\n1,0,0,0,0.3\n2,0,0,2,0.5\n");
+    snprintf(path, sizeof path, "%s/summary.json", dir);
+    write_text(path, "{\"new_wheel\": {\"Sh\": 28, \"Sd\": 32.5, \"qR\": 10.5, \"Hb\": 25.25, \"Lbe\": 31.25,"
+                     " \"Qr\": 9.5},\n \"until_mileage_reached\": false,\n \"steps\": [{\"rail_step\": 1, "
+                     "\"wheel_step\": 2, \"mileage_km\": 1250.5, \"wheels\": {\"w\": {\"Sh\": 27.75, \"Sd\": 31,"
+                     " \"qR\": 10, \"Hb\": 25, \"Lbe\": null, \"Qr\": 9, \"max_wear_mm\": 0.5}}}]}\n");
+    rw_model_series s;
+    assert_int_equal(rw_model_series_read(&s, dir, "w", 0), 0);
+    assert_int_equal(s.n, 2);
+    assert_true(s.until_missed);
+    assert_true(s.mileage_km[0] == 0 && s.mileage_km[1] == 1250.5);
+    assert_true(s.value[RW_DQ_SH][0] == 28 && s.value[RW_DQ_SH][1] == 27.75);
+    assert_true(s.value[RW_DQ_QRR][0] == 10.5 && s.value[RW_DQ_HB][1] == 25);
+    assert_true(isnan(s.value[RW_DQ_LBE][1])); /* null */
+    assert_true(s.value[RW_DQ_MAX_WEAR][1] == 0.5);
+    assert_close(s.value[RW_DQ_WEAR_TREAD][1], 0.3, 0, 1e-15);
+    assert_close(s.value[RW_DQ_MEAN_WEAR_TREAD][1], 0.2, 0, 1e-15);
+    assert_close(s.value[RW_DQ_WEAR_TREAD + 2][1], 0.5, 0, 1e-15);
+    assert_true(isnan(s.value[RW_DQ_MEAN_WEAR_TREAD + 1][1])); /* no bin in the zone */
+    rw_model_series_free(&s);
+    assert_int_equal(rw_model_series_read(&s, dir, "x", 0), RW_EINPUT);
+    assert_non_null(strstr(rw_error_message(), "no wheel 'x'"));
+    rw_error_clear();
+    write_text(path, "{\"steps\": [\n  {\"rail_step\": 1,}]}\n");
+    assert_int_equal(rw_model_series_read(&s, dir, "w", 0), RW_EINPUT);
+    assert_non_null(strstr(rw_error_message(), "summary.json:2:"));
+    rw_error_clear();
+    rw_test_rmtree(dir);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -489,6 +540,7 @@ int main(void)
         cmocka_unit_test(test_catalogue),
         cmocka_unit_test(test_catalogue_thermal_track),
         cmocka_unit_test(test_synth_parse),
+        cmocka_unit_test(test_model_series_read),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

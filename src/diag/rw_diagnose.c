@@ -21,12 +21,12 @@
 #include "railwear/figures.h"
 #include "railwear/fsutil.h"
 #include "railwear/json.h"
+#include "railwear/jsonread.h"
 #include "railwear/log.h"
 #include "railwear/progress.h"
 #include "railwear/refdims.h"
 #include "railwear/profile.h"
 #include "railwear/roots.h"
-#include "railwear/vec.h"
 
 /* ---- quantities ----------------------------------------------------------------------- */
 
@@ -312,198 +312,15 @@ cleanup:
     return rc;
 }
 
-/* ---- a small JSON reader (summary.json of a campaign run) ------------------------------ */
+/* ---- summary.json of a campaign run (jsonread.h) ------------------------------------ */
 
-typedef enum { J_NULL, J_BOOL, J_NUM, J_STR, J_ARR, J_OBJ } jtype;
+typedef rw_jsonread_value jnode;
 
-typedef struct jnode {
-    jtype type;
-    double num;
-    char *str;            /* J_STR value */
-    char *key;            /* member name inside an object */
-    struct jnode *child;  /* first element / member */
-    struct jnode *next;
-} jnode;
-
-typedef struct jparser {
-    const char *p;
-    const char *begin;
-    const char *name;
-    int depth;
-} jparser;
-
-static void jfree(jnode *n)
-{
-    while (n) {
-        jnode *nx = n->next;
-        jfree(n->child);
-        free(n->str);
-        free(n->key);
-        free(n);
-        n = nx;
-    }
-}
-
-static void jskip(jparser *j)
-{
-    while (*j->p && isspace((unsigned char)*j->p))
-        j->p++;
-}
-
-static int jerr(jparser *j, const char *what)
-{
-    return RW_ERROR(RW_EINPUT, "%s: offset %ld: %s", j->name, (long)(j->p - j->begin), what);
-}
-
-static int jstring(jparser *j, char **out)
-{
-    if (*j->p != '"')
-        return jerr(j, "string expected");
-    j->p++;
-    size_t cap = 32, n = 0;
-    char *s = malloc(cap);
-    if (!s)
-        return RW_ERROR(RW_ENOMEM, "out of memory");
-    while (*j->p && *j->p != '"') {
-        char ch = *j->p++;
-        if (ch == '\\') {
-            char e = *j->p++;
-            switch (e) {
-            case 'n': ch = '\n'; break;
-            case 't': ch = '\t'; break;
-            case 'r': ch = '\r'; break;
-            case 'b': ch = '\b'; break;
-            case 'f': ch = '\f'; break;
-            case 'u':
-                for (int k = 0; k < 4 && *j->p; k++)
-                    j->p++;
-                ch = '?';
-                break;
-            case '\0':
-                free(s);
-                return jerr(j, "unterminated string");
-            default: ch = e; break;
-            }
-        }
-        int rc = RW_VEC_RESERVE(s, cap, n + 2, 32);
-        if (rc < 0) {
-            free(s);
-            return rc;
-        }
-        s[n++] = ch;
-    }
-    if (*j->p != '"') {
-        free(s);
-        return jerr(j, "unterminated string");
-    }
-    j->p++;
-    s[n] = '\0';
-    *out = s;
-    return 0;
-}
-
-static int jvalue(jparser *j, jnode **out);
-
-static int jcontainer(jparser *j, jnode *n, char close)
-{
-    jnode **tail = &n->child;
-    j->p++;
-    jskip(j);
-    if (*j->p == close) {
-        j->p++;
-        return 0;
-    }
-    for (;;) {
-        char *key = NULL;
-        jskip(j);
-        if (close == '}') {
-            RW_CHECK(jstring(j, &key));
-            jskip(j);
-            if (*j->p != ':') {
-                free(key);
-                return jerr(j, "':' expected");
-            }
-            j->p++;
-        }
-        jnode *c = NULL;
-        int rc = jvalue(j, &c);
-        if (rc < 0) {
-            free(key);
-            return rc;
-        }
-        c->key = key;
-        *tail = c;
-        tail = &c->next;
-        jskip(j);
-        if (*j->p == ',') {
-            j->p++;
-            continue;
-        }
-        if (*j->p == close) {
-            j->p++;
-            return 0;
-        }
-        return jerr(j, "',' or end of container expected");
-    }
-}
-
-static int jvalue(jparser *j, jnode **out)
-{
-    jskip(j);
-    if (j->depth > 64)
-        return jerr(j, "nesting too deep");
-    jnode *n = calloc(1, sizeof *n);
-    if (!n)
-        return RW_ERROR(RW_ENOMEM, "out of memory");
-    int rc = 0;
-    char ch = *j->p;
-    if (ch == '{' || ch == '[') {
-        n->type = ch == '{' ? J_OBJ : J_ARR;
-        j->depth++;
-        rc = jcontainer(j, n, ch == '{' ? '}' : ']');
-        j->depth--;
-    } else if (ch == '"') {
-        n->type = J_STR;
-        rc = jstring(j, &n->str);
-    } else if (strncmp(j->p, "true", 4) == 0 || strncmp(j->p, "false", 5) == 0) {
-        n->type = J_BOOL;
-        n->num = ch == 't';
-        j->p += ch == 't' ? 4 : 5;
-    } else if (strncmp(j->p, "null", 4) == 0) {
-        n->type = J_NULL;
-        n->num = NAN;
-        j->p += 4;
-    } else {
-        char *end = NULL;
-        n->type = J_NUM;
-        n->num = strtod(j->p, &end);
-        if (end == j->p)
-            rc = jerr(j, "value expected");
-        else
-            j->p = end;
-    }
-    if (rc < 0) {
-        jfree(n);
-        return rc;
-    }
-    *out = n;
-    return 0;
-}
-
-static const jnode *jget(const jnode *obj, const char *key)
-{
-    if (!obj || obj->type != J_OBJ)
-        return NULL;
-    for (const jnode *c = obj->child; c; c = c->next)
-        if (c->key && strcmp(c->key, key) == 0)
-            return c;
-    return NULL;
-}
-
+/* The number `key` of an object; NaN when absent, null or not a number. */
 static double jnum(const jnode *obj, const char *key)
 {
-    const jnode *n = jget(obj, key);
-    return (n && n->type == J_NUM) ? n->num : NAN;
+    const jnode *n = rw_jsonread_get(obj, key);
+    return (n && n->type == RW_JSONREAD_NUMBER) ? n->number : NAN;
 }
 
 /* ---- model series -------------------------------------------------------------------- */
@@ -585,31 +402,28 @@ cleanup:
 int rw_model_series_read(rw_model_series *out, const char *run_dir, const char *wheel, int rail_step)
 {
     char path[4096];
-    char *text = NULL;
-    jnode *root = NULL;
+    jnode root = {0};
     int rc = 0;
     memset(out, 0, sizeof *out);
     snprintf(path, sizeof path, "%s/summary.json", run_dir);
-    size_t len;
-    RW_TRY(rw_read_file(path, &text, &len));
-    jparser jp = {.p = text, .begin = text, .name = path, .depth = 0};
-    RW_TRY(jvalue(&jp, &root));
-    const jnode *steps = jget(root, "steps");
-    const jnode *nw = jget(root, "new_wheel");
-    if (!steps || steps->type != J_ARR || !nw) {
+    RW_TRY(rw_jsonread_file(&root, path));
+    const jnode *steps = rw_jsonread_get(&root, "steps");
+    const jnode *nw = rw_jsonread_get(&root, "new_wheel");
+    if (!steps || steps->type != RW_JSONREAD_ARRAY || !nw) {
         rc = RW_ERROR(RW_EINPUT, "%s: no steps or new_wheel", path);
         goto cleanup;
     }
     int last = 0;
-    for (const jnode *st = steps->child; st; st = st->next) {
+    const jnode *st_end = steps->items + steps->n;
+    for (const jnode *st = steps->items; st < st_end; st++) {
         int r = (int)jnum(st, "rail_step");
         if (r > last)
             last = r;
     }
-    const jnode *reached = jget(root, "until_mileage_reached");
+    const jnode *reached = rw_jsonread_get(&root, "until_mileage_reached");
     int want = rail_step > 0 ? rail_step : last;
     size_t n = 1;
-    for (const jnode *st = steps->child; st; st = st->next)
+    for (const jnode *st = steps->items; st < st_end; st++)
         if ((int)jnum(st, "rail_step") == want)
             n++;
     if (n < 2) {
@@ -617,16 +431,16 @@ int rw_model_series_read(rw_model_series *out, const char *run_dir, const char *
         goto cleanup;
     }
     RW_TRY(series_alloc(out, n));
-    out->until_missed = reached && reached->type == J_BOOL && reached->num == 0;
+    out->until_missed = reached && reached->type == RW_JSONREAD_BOOL && !reached->boolean;
     out->mileage_km[0] = 0;
     dims_from(out, 0, nw);
     for (int q = RW_DQ_MAX_WEAR; q < RW_DQ_COUNT; q++)
         out->value[q][0] = 0;
     size_t i = 1;
-    for (const jnode *st = steps->child; st; st = st->next) {
+    for (const jnode *st = steps->items; st < st_end; st++) {
         if ((int)jnum(st, "rail_step") != want)
             continue;
-        const jnode *w = jget(jget(st, "wheels"), wheel);
+        const jnode *w = rw_jsonread_get(rw_jsonread_get(st, "wheels"), wheel);
         if (!w) {
             rc = RW_ERROR(RW_EINPUT, "%s: no wheel '%s' in the steps", path, wheel);
             goto cleanup;
@@ -640,8 +454,7 @@ int rw_model_series_read(rw_model_series *out, const char *run_dir, const char *
         i++;
     }
 cleanup:
-    jfree(root);
-    free(text);
+    rw_jsonread_free(&root);
     if (rc < 0)
         rw_model_series_free(out);
     return rc;
