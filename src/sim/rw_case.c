@@ -231,7 +231,7 @@ void rw_case_print_summary(FILE *out, const rw_case *c)
             c->wheel.material.name ? c->wheel.material.name : "?");
     fprintf(out, "  rail:     %s, material %s\n", c->rail.profile ? c->rail.profile : c->rail.generate,
             c->rail.material.name ? c->rail.material.name : "?");
-    fprintf(out, "  campaign: %d rail step(s) of %.2f mm x %d wheel step(s) of %.2f mm, sample every %.2f m\n",
+    fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %.3g mm, sample every %.2f m\n",
             c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
             c->campaign.wheel_step_depth * 1e3, c->campaign.sample_distance);
     if (c->campaign.wear_substeps > 1)

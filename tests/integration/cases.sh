@@ -96,7 +96,7 @@ def wear_rows(name):
     return [dict(zip(head, map(float, l.strip().split(",")))) for l in lines[1:] if l.strip()]
 
 runs = {}
-D = {"metro": 0.4, "erri": 0.1, "crh2": 0.1, "vietnam": 0.1}
+D = {"metro": 0.4, "erri": 0.1, "crh2": 0.025, "vietnam": 0.1}
 for name in ("metro_20", "metro_0", "metro_hr12", "erri_tread", "erri_disc", "erri_adh", "crh2", "vietnam"):
     try:
         s = load(name)
