@@ -76,8 +76,9 @@ variants_erri_tread_brake() {
 
     # new-wheel critical speed against the anti-yaw damping (an assumption of the vehicle file),
     # by the continuation of the case file; a scan from 50 to 400 kN s/m, 139/140 where the
-    # perturbation search jumped, 275-300 where the large cycle's branch stops reaching down
-    for cx in 50 100 135 140 200 250 275 290 300 350 400; do
+    # perturbation search jumped, 275-300 in steps of 3 where the fold of the large cycle rises
+    # steeply and the fold of a smaller cycle takes over
+    for cx in 50 100 135 140 200 250 275 278 281 284 287 290 300 350 400; do
         local plots=()
         case $cx in 135 | 250 | 300) plots=(--set output.plots=true) ;; esac
         crit "${c}__cx$cx" "$cfg" --set "vehicle.elements[3].cx=${cx}e3" --set "vehicle.elements[7].cx=${cx}e3" \

@@ -18,8 +18,14 @@
  * first speed without a cycle brackets the fold; bisection between the last
  * speed with a cycle and the first without, each run again from the last
  * cycle's state, refines it to tol.  The nonlinear critical speed is the
- * lowest speed with a stable limit cycle (the fold of the upper branch); below
- * it only the centred running (zero branch) is stable.  Damper strokes of
+ * lowest speed with a stable limit cycle; below it only the centred running
+ * (zero branch) is stable.  Several cycles can coexist (a large flange-to-flange
+ * one and smaller tread cycles), each with its own fold, and a cycle followed
+ * down reports the fold of its own branch only.  So wherever the followed cycle
+ * dies (in the descent and in the bisection), the run is repeated once from the
+ * last cycle's state scaled by `shrink`: when that run lands on a smaller cycle
+ * that is alive there, the continuation goes on along it.  The result is the
+ * lowest fold among the nested branches reachable this way.  Damper strokes of
  * series-stiffness dampers start each run from zero (their state is not part
  * of the body state; they relax within c / k ~ 10 ms).
  *
@@ -45,6 +51,8 @@ typedef struct rw_hunting_options {
     double a_min;        /* m, a cycle has A >= a_min (0.1e-3): a floor well below the fold's amplitude */
     double window;       /* fraction of the run over which A is measured (0.2) */
     double hold;         /* alive also needs A_last >= hold A_before (0.8) */
+    double shrink;       /* where the cycle dies, retry from the last cycle's state times shrink
+                            (0: no retry) to reach a smaller cycle's branch (0.7) */
     double mu;           /* friction of the straight track (0.4) */
     int body;            /* body watched; -1 = the leading wheel pair (-1) */
     const rw_dyn_options *dyn; /* NULL: RW_DYN_OPTIONS_INIT with sample_distance 0.25 m */
@@ -53,7 +61,7 @@ typedef struct rw_hunting_options {
 } rw_hunting_options;
 
 #define RW_HUNTING_OPTIONS_INIT \
-    { 150.0, 20.0, 5.0, 0.5, 1500.0, 6e-3, 0.1e-3, 0.2, 0.8, 0.4, -1, NULL, NULL, NULL }
+    { 150.0, 20.0, 5.0, 0.5, 1500.0, 6e-3, 0.1e-3, 0.2, 0.8, 0.7, 0.4, -1, NULL, NULL, NULL }
 
 /* One run of the continuation. */
 typedef struct rw_hunting_point {
@@ -62,6 +70,7 @@ typedef struct rw_hunting_point {
     double before;       /* m, A over the window before */
     int alive;           /* 1: limit cycle */
     int failed;          /* the dynamics stopped (lost contact): counted alive, state not kept */
+    int restart;         /* 1: a retry from the shrunk state of the last cycle */
 } rw_hunting_point;
 
 #define RW_HUNTING_MAX_POINTS 160

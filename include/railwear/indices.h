@@ -240,6 +240,7 @@ typedef struct rw_step_indices {
     size_t nbranch;                     /* continuation runs: speed m/s, amplitude m, cycle alive */
     double branch_v[RW_HUNTING_MAX_POINTS], branch_a[RW_HUNTING_MAX_POINTS];
     unsigned char branch_alive[RW_HUNTING_MAX_POINTS];
+    unsigned char branch_retry[RW_HUNTING_MAX_POINTS]; /* 1: retry from the shrunk state (hunting.h) */
     double v_crit_lin, f_crit_lin;      /* linear, m/s, Hz (NaN: not computed) */
     size_t nampl;
     double ampl[RW_INDICES_MAX_AMPL];   /* m */
@@ -282,7 +283,8 @@ typedef struct rw_indices_config {
     double cont_start;        /* km/h in YAML, 0 = v_max */
     double cont_step;         /* km/h in YAML (18) */
     double cont_y0;           /* mm in YAML (6) */
-    double cont_amin;         /* mm in YAML (0.5) */
+    double cont_amin;         /* mm in YAML (0.1) */
+    double cont_shrink;       /* retry factor where the cycle dies (0.7; 0: off) */
 } rw_indices_config;
 extern const rw_cfg_schema rw_indices_schema;
 /* Options from a loaded configuration (crit.dyn stays NULL: set it to the

@@ -179,6 +179,26 @@ static int add_point(rw_hunting_result *r, const rw_hunting_point *p)
     return 0;
 }
 
+/* The followed cycle died at V: one run at V from the last cycle's state cyc
+ * times shrink (hunting.h).  *alive = 1 with the end state in trial when a
+ * smaller cycle lives there, 0 when not (or when retries are off). */
+static int retry_shrunk(int *alive, rw_hunting_result *out, double *trial, const double *cyc, size_t ns,
+                        const rw_vehicle *v, const rw_wrgeom_table *const *tables, double V,
+                        const rw_hunting_options *opt)
+{
+    rw_hunting_point pt;
+    *alive = 0;
+    if (!(opt->shrink > 0))
+        return 0;
+    for (size_t i = 0; i < ns; ++i)
+        trial[i] = opt->shrink * cyc[i];
+    RW_CHECK(rw_hunting_run_at(&pt, trial, v, tables, V, opt));
+    pt.restart = 1;
+    RW_CHECK(add_point(out, &pt));
+    *alive = pt.alive && !pt.failed;
+    return 0;
+}
+
 int rw_hunting_continuation(rw_hunting_result *out, const rw_vehicle *v, const rw_wrgeom_table *const *tables,
                             const rw_hunting_options *opt_in)
 {
@@ -221,8 +241,12 @@ int rw_hunting_continuation(rw_hunting_result *out, const rw_vehicle *v, const r
         RW_TRY(rw_hunting_run_at(&pt, trial, v, tables, V, &opt));
         RW_TRY(add_point(out, &pt));
         if (!pt.alive) {
-            v_dead = V;
-            break;
+            int smaller;
+            RW_TRY(retry_shrunk(&smaller, out, trial, cyc, ns, v, tables, V, &opt));
+            if (!smaller) {
+                v_dead = V;
+                break;
+            }
         }
         v_cyc = V;
         memcpy(cyc, pt.failed ? start : trial, ns * sizeof *cyc);
@@ -237,12 +261,16 @@ int rw_hunting_continuation(rw_hunting_result *out, const rw_vehicle *v, const r
         memcpy(trial, cyc, ns * sizeof *trial);
         RW_TRY(rw_hunting_run_at(&pt, trial, v, tables, mid, &opt));
         RW_TRY(add_point(out, &pt));
-        if (pt.alive) {
-            v_cyc = mid;
-            memcpy(cyc, pt.failed ? start : trial, ns * sizeof *cyc);
-        } else {
-            v_dead = mid;
+        if (!pt.alive) {
+            int smaller;
+            RW_TRY(retry_shrunk(&smaller, out, trial, cyc, ns, v, tables, mid, &opt));
+            if (!smaller) {
+                v_dead = mid;
+                continue;
+            }
         }
+        v_cyc = mid;
+        memcpy(cyc, pt.failed ? start : trial, ns * sizeof *cyc);
     }
     out->V = v_cyc;
     out->v_dead = v_dead;

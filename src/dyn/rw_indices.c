@@ -846,6 +846,11 @@ static const rw_cfg_key indices_keys[] = {
      .max = 10, .def = "0.1", .offset = IC(cont_amin),
      .help = "a limit cycle has at least this lateral amplitude of the leading wheelset after the transient "
              "(and does not decay); well below the amplitude at the fold, where the cycle collapses"},
+    {.name = "continuation_shrink", .type = RW_CFG_DOUBLE, .min = 0, .max = 0.95, .def = "0.7",
+     .offset = IC(cont_shrink),
+     .help = "where the followed cycle dies, one retry from its last state times this factor, to go on "
+             "along a smaller cycle that lives there (0: no retry; on the ERRI wagon 0.5 and 0.6 fell "
+             "below the smaller cycle's basin, 0.7 reached it; hunting.h)"},
 };
 #undef IC
 
@@ -892,6 +897,7 @@ int rw_indices_options_from_config(rw_indices_options *out, const rw_indices_con
     out->hunt.length = cfg->length;
     out->hunt.y0 = cfg->cont_y0;
     out->hunt.a_min = cfg->cont_amin;
+    out->hunt.shrink = cfg->cont_shrink;
     out->hunt.mu = cfg->mu;
     return 0;
 }
@@ -944,6 +950,7 @@ int rw_step_indices_compute(rw_step_indices *s, const rw_vehicle *v, const rw_wr
                 s->branch_v[k] = hr->points[k].V;
                 s->branch_a[k] = hr->points[k].amplitude;
                 s->branch_alive[k] = (unsigned char)hr->points[k].alive;
+                s->branch_retry[k] = (unsigned char)hr->points[k].restart;
             }
         }
         free(hr);
@@ -1059,6 +1066,7 @@ void rw_step_indices_json(rw_json *j, const rw_step_indices *s)
             rw_json_kv_number(j, "speed_kmh", s->branch_v[k] * 3.6);
             rw_json_kv_number(j, "amplitude_mm", s->branch_a[k] * 1e3);
             rw_json_kv_bool(j, "cycle", s->branch_alive[k]);
+            rw_json_kv_bool(j, "retry", s->branch_retry[k]);
             rw_json_end_object(j);
         }
         rw_json_end_array(j);
