@@ -473,68 +473,36 @@ cleanup:
     return rc;
 }
 
-int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *line,
-                    const rw_wrgeom_table *const *tables, const rw_dyn_options *opt)
+/* The creep law of the options: its kind, its table entry, a FASTSIM workspace. */
+static int init_creep_law(rw_dynamics *d)
 {
-    int rc = 0;
-    *out = NULL;
-    if (!veh || !line)
-        return RW_ERROR(RW_EINPUT, "dynamics: vehicle and line are needed");
-    rw_dynamics *d = calloc(1, sizeof *d);
-    if (!d)
-        return RW_ERROR(RW_ENOMEM, "dynamics");
-    rw_dyn_options def = RW_DYN_OPTIONS_INIT;
-    d->opt = opt ? *opt : def;
-    d->veh = veh;
-    d->line = line;
-    if (!(d->opt.sample_distance > 0) || !(d->opt.rtol > 0) || !(d->opt.h_max > 0) || !(d->opt.v_min > 0)) {
-        rc = RW_ERROR(RW_EINPUT, "dynamics: sample_distance, rtol, h_max, v_min must be > 0");
-        goto cleanup;
-    }
-    RW_TRY(rw_dyn_check_sub_sample(d->opt.sub_sample_distance, "dynamics"));
-    if (!(d->opt.creep_law >= 0 && d->opt.creep_law < RW_DYN_CREEP_COUNT) ||
-        !(d->opt.stepper >= 0 && d->opt.stepper < RW_DYN_STEP_COUNT)) {
-        rc = RW_ERROR(RW_EINPUT, "dynamics: creep law %d or stepper %d is not an rw_dyn_creep_law / rw_dyn_stepper",
-                      d->opt.creep_law, d->opt.stepper);
-        goto cleanup;
-    }
     rw_creep_params cp = RW_CREEP_PARAMS_INIT;
     d->cpar = d->opt.creep_params ? *d->opt.creep_params : cp;
     if (d->opt.creep_law == RW_DYN_CREEP_LINEAR) {
         d->law = LAW_LINEAR;
-    } else if (d->opt.creep_law == RW_DYN_CREEP_SHE) {
+        return 0;
+    }
+    if (d->opt.creep_law == RW_DYN_CREEP_SHE) {
         d->law = LAW_SHE;
-    } else {
-        d->law = LAW_TABLE;
-        d->law_tab = rw_creep_law_find(rw_dyn_creep_law_names[d->opt.creep_law]);
-        if (!d->law_tab) {
-            rc = RW_ERROR(RW_EINPUT, "dynamics: creep law '%s' is not in creep.h",
-                          rw_dyn_creep_law_names[d->opt.creep_law]);
-            goto cleanup;
-        }
-        if (d->opt.creep_law == RW_DYN_CREEP_FASTSIM && !d->cpar.ws) {
-            d->ws = rw_fastsim_ws_new(20, 20);
-            if (!d->ws) {
-                rc = RW_ERROR(RW_ENOMEM, "dynamics: fastsim workspace");
-                goto cleanup;
-            }
-            d->cpar.ws = d->ws;
-        }
+        return 0;
     }
-    RW_TRY(rw_hertz_elastic(&d->el, d->opt.E, d->opt.nu, d->opt.E, d->opt.nu));
-    d->nb = veh->p.nbodies;
-    d->np = veh->npairs;
-    d->bodies = calloc(d->nb, sizeof *d->bodies);
-    d->pairs = calloc(d->np, sizeof *d->pairs);
-    d->work = calloc(2 * d->np, sizeof *d->work);
-    size_t ne = 0;
-    for (size_t e = 0; e < veh->p.nelements; e++)
-        ne += veh->p.elements[e].symmetric ? 2 : 1;
-    d->elems = ne ? calloc(ne, sizeof *d->elems) : NULL;
-    if (!d->bodies || !d->pairs || !d->work || (ne && !d->elems)) {
-        rc = RW_ERROR(RW_ENOMEM, "dynamics");
-        goto cleanup;
+    d->law = LAW_TABLE;
+    d->law_tab = rw_creep_law_find(rw_dyn_creep_law_names[d->opt.creep_law]);
+    if (!d->law_tab)
+        return RW_ERROR(RW_EINPUT, "dynamics: creep law '%s' is not in creep.h",
+                        rw_dyn_creep_law_names[d->opt.creep_law]);
+    if (d->opt.creep_law == RW_DYN_CREEP_FASTSIM && !d->cpar.ws) {
+        d->ws = rw_fastsim_ws_new(20, 20);
+        if (!d->ws)
+            return RW_ERROR(RW_ENOMEM, "dynamics: fastsim workspace");
+        d->cpar.ws = d->ws;
     }
+    return 0;
+}
+
+/* Bodies and wheel pairs from the vehicle; the pairs' geometry from tables. */
+static void init_bodies(rw_dynamics *d, const rw_vehicle *veh, const rw_wrgeom_table *const *tables)
+{
     for (size_t i = 0; i < d->nb; i++) {
         d->bodies[i].x = veh->p.bodies[i].x;
         d->bodies[i].m = veh->p.bodies[i].mass;
@@ -558,8 +526,12 @@ int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *lin
             p->ctx = (void *)tables[k];
         }
     }
-    /* elements, symmetric ones twice; Maxwell strokes after the body states */
-    size_t ns = 4 * d->nb;
+}
+
+/* Elements, symmetric ones twice; Maxwell strokes numbered from ns on.  Returns
+ * the state count after them. */
+static size_t init_elements(rw_dynamics *d, const rw_vehicle *veh, size_t ns)
+{
     for (size_t e = 0, j = 0; e < veh->p.nelements; e++) {
         const rw_vehicle_element *el = &veh->p.elements[e];
         for (int rep = 0; rep < (el->symmetric ? 2 : 1); rep++, j++) {
@@ -576,13 +548,58 @@ int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *lin
             r->uy = (r->kys > 0 && r->cy > 0) ? (int)ns++ : -1;
         }
     }
+    return ns;
+}
+
+static int check_options(const rw_dyn_options *o)
+{
+    if (!(o->sample_distance > 0) || !(o->rtol > 0) || !(o->h_max > 0) || !(o->v_min > 0))
+        return RW_ERROR(RW_EINPUT, "dynamics: sample_distance, rtol, h_max, v_min must be > 0");
+    RW_CHECK(rw_dyn_check_sub_sample(o->sub_sample_distance, "dynamics"));
+    if (!(o->creep_law >= 0 && o->creep_law < RW_DYN_CREEP_COUNT) ||
+        !(o->stepper >= 0 && o->stepper < RW_DYN_STEP_COUNT))
+        return RW_ERROR(RW_EINPUT, "dynamics: creep law %d or stepper %d is not an rw_dyn_creep_law / rw_dyn_stepper",
+                        o->creep_law, o->stepper);
+    if (o->k_rail > 0 && !(o->c_rail > 0))
+        return RW_ERROR(RW_EINPUT, "dynamics: c_rail must be > 0 with a rail compliance");
+    return 0;
+}
+
+int rw_dynamics_new(rw_dynamics **out, const rw_vehicle *veh, const rw_line *line,
+                    const rw_wrgeom_table *const *tables, const rw_dyn_options *opt)
+{
+    int rc = 0;
+    *out = NULL;
+    if (!veh || !line)
+        return RW_ERROR(RW_EINPUT, "dynamics: vehicle and line are needed");
+    rw_dynamics *d = calloc(1, sizeof *d);
+    if (!d)
+        return RW_ERROR(RW_ENOMEM, "dynamics");
+    rw_dyn_options def = RW_DYN_OPTIONS_INIT;
+    d->opt = opt ? *opt : def;
+    d->veh = veh;
+    d->line = line;
+    RW_TRY(check_options(&d->opt));
+    RW_TRY(init_creep_law(d));
+    RW_TRY(rw_hertz_elastic(&d->el, d->opt.E, d->opt.nu, d->opt.E, d->opt.nu));
+    d->nb = veh->p.nbodies;
+    d->np = veh->npairs;
+    d->bodies = calloc(d->nb, sizeof *d->bodies);
+    d->pairs = calloc(d->np, sizeof *d->pairs);
+    d->work = calloc(2 * d->np, sizeof *d->work);
+    size_t ne = 0;
+    for (size_t e = 0; e < veh->p.nelements; e++)
+        ne += veh->p.elements[e].symmetric ? 2 : 1;
+    d->elems = ne ? calloc(ne, sizeof *d->elems) : NULL;
+    if (!d->bodies || !d->pairs || !d->work || (ne && !d->elems)) {
+        rc = RW_ERROR(RW_ENOMEM, "dynamics");
+        goto cleanup;
+    }
+    init_bodies(d, veh, tables);
+    size_t ns = init_elements(d, veh, 4 * d->nb);
     d->ne = ne;
     d->rail0 = -1;
     if (d->opt.k_rail > 0) {
-        if (!(d->opt.c_rail > 0)) {
-            rc = RW_ERROR(RW_EINPUT, "dynamics: c_rail must be > 0 with a rail compliance");
-            goto cleanup;
-        }
         d->rail0 = (int)ns;     /* rail head shift under each wheel */
         ns += 2 * d->np;
     }
@@ -935,76 +952,101 @@ typedef struct pair_out {
     wheel_eval w[2];
 } pair_out;
 
-static int eval_pair(const rw_dynamics *d, size_t k, const track_ctx *tc, const double *y, pair_out *o,
-                     double *f)
+/* Where pair k runs: its offset and yaw relative to the (displaced, irregular)
+ * rails and the contact geometry there. */
+typedef struct pair_geom {
+    double yw, psig, ydr;    /* offset, yaw and lateral velocity relative to the rails */
+    double yr[2];            /* rail head shifts */
+    double ylook[2];         /* offset of each wheel to its own rail */
+    double sp, kap, th;      /* position, curvature and cant at the pair */
+    rw_wrgeom_state gs;
+} pair_geom;
+
+static int pair_geometry(const rw_dynamics *d, size_t k, const track_ctx *tc, const double *y, pair_geom *pg)
 {
     const pair_rt *pr = &d->pairs[k];
-    if (!pr->fn)
-        return RW_ERROR(RW_EINPUT, "dynamics: wheel pair %zu has no contact geometry", k);
     const double *q = y + 4 * pr->body;
-    double yw = q[0], psi = q[1], yd = q[2], psid = q[3];
-    double yr[2] = {0, 0};
+    double yw = q[0];
+    pg->yr[0] = pg->yr[1] = 0;
     if (d->rail0 >= 0) {
         /* contact geometry relative to the displaced rails (gauge change neglected) */
-        yr[0] = y[d->rail0 + 2 * (int)k];
-        yr[1] = y[d->rail0 + 2 * (int)k + 1];
-        yw -= 0.5 * (yr[0] + yr[1]);
+        pg->yr[0] = y[d->rail0 + 2 * (int)k];
+        pg->yr[1] = y[d->rail0 + 2 * (int)k + 1];
+        yw -= 0.5 * (pg->yr[0] + pg->yr[1]);
     }
     double sp = tc->s + pr->x;
-    double kap = rw_line_curvature(d->line, sp), th = rw_line_cant_angle(d->line, sp);
-    double V = tc->V, Ve = tc->Veff;
+    pg->sp = sp;
+    pg->kap = rw_line_curvature(d->line, sp);
+    pg->th = rw_line_cant_angle(d->line, sp);
     /* relative to irregular rails (dynamics.h): offset, yaw and lateral velocity */
-    double psig = psi, ydr = yd, half_gauge = 0;
+    double psig = q[1], ydr = q[2], half_gauge = 0;
     if (d->irr) {
         rw_irregularity_sample irs;
         RW_CHECK(rw_irregularity_eval(d->irr, sp, &irs));
         double slope = 0.5 * (irs.dy_dx[0] + irs.dy_dx[1]);
         yw -= irs.lateral;
         psig -= slope;
-        ydr -= V * slope;
+        ydr -= tc->V * slope;
         half_gauge = 0.5 * irs.gauge;
     }
-    rw_wrgeom_state gs;
+    pg->yw = yw;
+    pg->psig = psig;
+    pg->ydr = ydr;
     /* gauge variation (dynamics.h): each wheel's contact from the table at its offset
        to its own rail, the left rail moved out by half the widening, the right rail
        too; the wheelset's rise and roll rates from the mean of the two (to first
        order those of the mean offset) */
-    double ylook[2] = {yw - half_gauge, yw + half_gauge};
-    int grc = pr->fn(pr->ctx, ylook[0], psig, &gs);
+    pg->ylook[0] = yw - half_gauge;
+    pg->ylook[1] = yw + half_gauge;
+    rw_wrgeom_state *gs = &pg->gs;
+    int grc = pr->fn(pr->ctx, pg->ylook[0], psig, gs);
     if (grc >= 0 && half_gauge != 0) {
         rw_wrgeom_state gr;
-        grc = pr->fn(pr->ctx, ylook[1], psig, &gr);
-        gs.side[1] = gr.side[1];
-        gs.dz_dy = 0.5 * (gs.dz_dy + gr.dz_dy);
-        gs.droll_dy = 0.5 * (gs.droll_dy + gr.droll_dy);
+        grc = pr->fn(pr->ctx, pg->ylook[1], psig, &gr);
+        gs->side[1] = gr.side[1];
+        gs->dz_dy = 0.5 * (gs->dz_dy + gr.dz_dy);
+        gs->droll_dy = 0.5 * (gs->droll_dy + gr.droll_dy);
     }
     if (grc < 0)
         return RW_ERROR(RW_ENUMERIC, "dynamics: pair %zu: no contact at y = %.2f mm, yaw = %.2f mrad", k,
                         yw * 1e3, psig * 1e3);
-    /* quasi-static vertical loads with cant-deficiency transfer */
+    return 0;
+}
+
+/* Quasi-static vertical wheel loads with cant-deficiency transfer, times the
+ * dynamic load ratio of the vertical model where there is one. */
+static void pair_loads(const rw_dynamics *d, size_t k, const pair_geom *pg, double V, double Q[2])
+{
+    const pair_rt *pr = &d->pairs[k];
+    double kap = pg->kap, th = pg->th;
     double P = pr->load * (cos(th) + V * V * kap * sin(th) / G_ACC);
     double anc = V * V * kap * cos(th) - G_ACC * sin(th);
     double dQ = P * anc * d->veh->cg_height / (G_ACC * 2 * pr->b);
-    double Q[2] = {0.5 * P - dQ, 0.5 * P + dQ};
+    Q[0] = 0.5 * P - dQ;
+    Q[1] = 0.5 * P + dQ;
     for (int s = 0; s < 2; s++)
         if (Q[s] < 0.02 * P) Q[s] = 0.02 * P;
     if (d->ratio_fn)
         for (int s = 0; s < 2; s++) {
             /* vertical–lateral decoupling: the dynamic load of the vertical model */
-            double rq = d->ratio_fn(d->ratio_ctx, 2 * (int)k + s, sp);
+            double rq = d->ratio_fn(d->ratio_ctx, 2 * (int)k + s, pg->sp);
             Q[s] *= rq > 0 ? rq : 0.0;
         }
-    o->Q[0] = Q[0];
-    o->Q[1] = Q[1];
-    /* flange-tip running over crossings (004 §5.1) */
-    const rw_line_feature *ft = d->tip_mode == 0 ? rw_line_feature_at(d->line, sp)
+}
+
+/* The contact sides of pair k: the geometry's, or the flange tip where a
+ * crossing feature makes it run on it (004 §5.1); tipside is the storage. */
+static void pair_sides(const rw_dynamics *d, size_t k, const pair_geom *pg, rw_wrgeom_side tipside[2],
+                       const rw_wrgeom_side *use[2])
+{
+    const pair_rt *pr = &d->pairs[k];
+    const rw_line_feature *ft = d->tip_mode == 0 ? rw_line_feature_at(d->line, pg->sp)
                                 : (d->tip_mode == 1 ? d->tip_feature : NULL);
-    rw_wrgeom_side tipside[2];
-    const rw_wrgeom_side *use[2] = {&gs.side[0], &gs.side[1]};
     for (int s = 0; s < 2; s++) {
+        use[s] = &pg->gs.side[s];
         if (ft && ft->flange_tip && pr->has_tip[s] &&
             (ft->side == RW_LINE_BOTH || ft->side == (s == 0 ? RW_LINE_SIDE_LEFT : RW_LINE_SIDE_RIGHT))) {
-            const rw_wrgeom_point *m = &gs.side[s].p[0];
+            const rw_wrgeom_point *m = &pg->gs.side[s].p[0];
             rw_wrgeom_point *t = &tipside[s].p[0];
             *t = *m;
             t->y_wheel = pr->tip[s].y_wheel;
@@ -1019,54 +1061,73 @@ static int eval_pair(const rw_dynamics *d, size_t k, const track_ctx *tc, const 
             use[s] = &tipside[s];
         }
     }
+}
+
+/* Creepages, spin-free part of the longitudinal one, and friction of the points
+ * of wheel s (002 §2.3). */
+static void wheel_creepages(const rw_dynamics *d, size_t k, const track_ctx *tc, const double *y,
+                            const pair_geom *pg, int s, wheel_eval *w)
+{
+    const pair_rt *pr = &d->pairs[k];
+    const double *q = y + 4 * pr->body;
+    double psi = q[1], yd = q[2], psid = q[3];
+    double V = tc->V, Ve = tc->Veff, kap = pg->kap;
     double Oz = psid + V * kap;
-    cpoint *grp[2 * MAXP];
-    int ng = 0;
-    for (int s = 0; s < 2; s++) {
-        wheel_eval *w = &o->w[s];
-        RW_CHECK(wheel_normal(d, use[s], Q[s], w));
-        double sg = s == 0 ? 1.0 : -1.0;
-        for (int i = 0; i < w->n; i++) {
-            cpoint *p = &w->p[i];
-            const rw_wrgeom_point *g = p->g;
-            double del = g->contact_angle, sd = sin(del), cdl = cos(del), r = g->rolling_radius;
-            p->e = g->y_track - ylook[s]; /* lateral arm from the wheelset centre */
-            /* 002 §2.3: contact-point velocity of the wheel relative to the rail */
-            p->xi0 = (V * (1 - kap * yw) - Oz * p->e - V * r / pr->r0) / Ve;
-            p->c_eps = V * r / (pr->r0 * Ve);
-            /* contact lead: the geometry's, or where its table has no yaw nodes its first
-               order r tan(delta) psi (wrgeom.h; x > 0 ahead on the left for psi > 0);
-               without contact_lead the geometry's x as it is, and none in the creepage */
-            int lead = d->opt.contact_lead;
-            p->lead = lead && pr->lead_first_order ? sg * r * tan(del) * psig : g->x;
-            /* the wheelset rising and rolling with y; the wheel moving down at omega x
-               at the lead (creep.h) */
-            double vz = (gs.dz_dy + gs.droll_dy * p->e) * ydr;
-            double omega_x = lead ? V * p->lead / pr->r0 : 0.0;
-            p->eta = rw_creep_lateral_velocity(sg, yd - V * psi, vz, omega_x, del) / Ve;
-            p->phi = (-sd * V / pr->r0 + sg * cdl * Oz) / Ve;
-            p->mu = rw_line_friction(d->line, sp, rw_line_zone_of_angle(d->line, del));
-        }
+    double sg = s == 0 ? 1.0 : -1.0;
+    for (int i = 0; i < w->n; i++) {
+        cpoint *p = &w->p[i];
+        const rw_wrgeom_point *g = p->g;
+        double del = g->contact_angle, sd = sin(del), cdl = cos(del), r = g->rolling_radius;
+        p->e = g->y_track - pg->ylook[s]; /* lateral arm from the wheelset centre */
+        /* 002 §2.3: contact-point velocity of the wheel relative to the rail */
+        p->xi0 = (V * (1 - kap * pg->yw) - Oz * p->e - V * r / pr->r0) / Ve;
+        p->c_eps = V * r / (pr->r0 * Ve);
+        /* contact lead: the geometry's, or where its table has no yaw nodes its first
+           order r tan(delta) psi (wrgeom.h; x > 0 ahead on the left for psi > 0);
+           without contact_lead the geometry's x as it is, and none in the creepage */
+        int lead = d->opt.contact_lead;
+        p->lead = lead && pr->lead_first_order ? sg * r * tan(del) * pg->psig : g->x;
+        /* the wheelset rising and rolling with y; the wheel moving down at omega x
+           at the lead (creep.h) */
+        double vz = (pg->gs.dz_dy + pg->gs.droll_dy * p->e) * pg->ydr;
+        double omega_x = lead ? V * p->lead / pr->r0 : 0.0;
+        p->eta = rw_creep_lateral_velocity(sg, yd - V * psi, vz, omega_x, del) / Ve;
+        p->phi = (-sd * V / pr->r0 + sg * cdl * Oz) / Ve;
+        p->mu = rw_line_friction(d->line, pg->sp, rw_line_zone_of_angle(d->line, del));
     }
-    /* traction / braking force of this pair: its share of the train's effort */
+}
+
+/* Wheel spin of pair k for its share of the train's traction / braking effort:
+ * both wheels together when locked, each alone with half the effort otherwise. */
+static int pair_spin(const rw_dynamics *d, size_t k, const track_ctx *tc, double kap, pair_out *o)
+{
+    const pair_rt *pr = &d->pairs[k];
+    double V = tc->V;
     double Fp = rw_vehicle_pair_effort(d->veh, k, rw_vehicle_train_effort(d->veh, V, tc->Vd));
     int locked = !pr->independent || pr->clutch == RW_CLUTCH_ALWAYS ||
                  (pr->clutch == RW_CLUTCH_STRAIGHT && fabs(kap) <= pr->clutch_kappa);
+    cpoint *grp[2 * MAXP];
+    int ng = 0;
     if (locked) {
-        ng = 0;
         for (int s = 0; s < 2; s++)
             for (int i = 0; i < o->w[s].n; i++)
                 grp[ng++] = &o->w[s].p[i];
-        RW_CHECK(solve_spin(d, grp, ng, Fp, V));
-    } else {
-        for (int s = 0; s < 2; s++) {
-            ng = 0;
-            for (int i = 0; i < o->w[s].n; i++)
-                grp[ng++] = &o->w[s].p[i];
-            RW_CHECK(solve_spin(d, grp, ng, 0.5 * Fp, V));
-        }
+        return solve_spin(d, grp, ng, Fp, V);
     }
-    /* generalised forces on the wheelset: lateral and yaw */
+    for (int s = 0; s < 2; s++) {
+        ng = 0;
+        for (int i = 0; i < o->w[s].n; i++)
+            grp[ng++] = &o->w[s].p[i];
+        RW_CHECK(solve_spin(d, grp, ng, 0.5 * Fp, V));
+    }
+    return 0;
+}
+
+/* Generalised forces of the contact on the wheelset (lateral, yaw), the rail-head
+ * rates into f (when given) and the lateral stop. */
+static void pair_forces(const rw_dynamics *d, size_t k, const pair_geom *pg, pair_out *o, double *f)
+{
+    const pair_rt *pr = &d->pairs[k];
     double Fy = 0, Mz = 0, cl = 0, cx = 0;
     for (int s = 0; s < 2; s++) {
         double sg = s == 0 ? 1.0 : -1.0, Fside = 0;
@@ -1082,17 +1143,37 @@ static int eval_pair(const rw_dynamics *d, size_t k, const track_ctx *tc, const 
         }
         /* massless rail head: c yr' = (force of the wheel on the rail) - k yr */
         if (f && d->rail0 >= 0)
-            f[d->rail0 + 2 * (int)k + s] = (-Fside - d->opt.k_rail * yr[s]) / d->opt.c_rail;
+            f[d->rail0 + 2 * (int)k + s] = (-Fside - d->opt.k_rail * pg->yr[s]) / d->opt.c_rail;
     }
+    double yw = pg->yw;
     if (fabs(yw) > d->opt.y_stop) {
         /* stiff lateral stop, critically damped (it must not ring) */
         double m = d->bodies[pr->body].m, c = 2 * sqrt(d->opt.k_stop * m);
-        Fy -= d->opt.k_stop * (fabs(yw) - d->opt.y_stop) * (yw > 0 ? 1 : -1) + c * ydr;
+        Fy -= d->opt.k_stop * (fabs(yw) - d->opt.y_stop) * (yw > 0 ? 1 : -1) + c * pg->ydr;
     }
     o->Fy = Fy;
     o->Mz = Mz;
     o->creep_lat = cl;
     o->creep_long = cx;
+}
+
+static int eval_pair(const rw_dynamics *d, size_t k, const track_ctx *tc, const double *y, pair_out *o,
+                     double *f)
+{
+    if (!d->pairs[k].fn)
+        return RW_ERROR(RW_EINPUT, "dynamics: wheel pair %zu has no contact geometry", k);
+    pair_geom pg;
+    RW_CHECK(pair_geometry(d, k, tc, y, &pg));
+    pair_loads(d, k, &pg, tc->V, o->Q);
+    rw_wrgeom_side tipside[2];
+    const rw_wrgeom_side *use[2];
+    pair_sides(d, k, &pg, tipside, use);
+    for (int s = 0; s < 2; s++) {
+        RW_CHECK(wheel_normal(d, use[s], o->Q[s], &o->w[s]));
+        wheel_creepages(d, k, tc, y, &pg, s, &o->w[s]);
+    }
+    RW_CHECK(pair_spin(d, k, tc, pg.kap, o));
+    pair_forces(d, k, &pg, o, f);
     return 0;
 }
 
@@ -1642,6 +1723,88 @@ static double wall_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The integrator and the sample buffers of one run. */
+typedef struct run_state {
+    gsl_odeiv2_driver *drv;
+    gsl_odeiv2_system sys;
+    int fixed, landing, m;
+    double t, tprev, t_end;
+    double *yprev;             /* state at tprev (the state at t is d->y) */
+    double *ysub, *tsub;       /* m + 1 sample states and times of the interval */
+} run_state;
+
+/* One integrator step from rs->t towards t1 (classic: onto t1); GSL status. */
+static int run_step(rw_dynamics *d, run_state *rs, double t1)
+{
+    gsl_odeiv2_driver *drv = rs->drv;
+    if (rs->fixed && rs->landing) {
+        unsigned long nst = (unsigned long)ceil((t1 - rs->t) / d->opt.h_max - 1e-9);
+        if (nst < 1) nst = 1;
+        return gsl_odeiv2_driver_apply_fixed_step(drv, &rs->t, (t1 - rs->t) / (double)nst, nst, d->y);
+    }
+    if (rs->fixed) {
+        double h = fmin(d->opt.h_max, rs->t_end - rs->t);
+        return gsl_odeiv2_evolve_apply_fixed_step(drv->e, NULL, drv->s, &rs->sys, &rs->t, h, d->y);
+    }
+    int st = GSL_SUCCESS;
+    for (int retries = 0;;) {
+        if (drv->h > d->opt.h_max)
+            drv->h = d->opt.h_max;
+        st = gsl_odeiv2_evolve_apply(drv->e, drv->c, drv->s, &rs->sys, &rs->t, t1, &drv->h, d->y);
+        if (st == GSL_SUCCESS) {
+            d->err = 0;
+            break;
+        }
+        if (++retries > 30 || drv->h < 1e-10)
+            break;
+        drv->h *= 0.25;      /* failed trial (see gsl_rhs): retry smaller */
+        gsl_odeiv2_step_reset(drv->s);
+        gsl_odeiv2_evolve_reset(drv->e);
+    }
+    return st;
+}
+
+/* Integrate over the sample interval [a, b] until every sample time of it is
+ * passed, the sample states interpolated between the two steps around them. */
+static int run_interval(rw_dynamics *d, run_state *rs, double a, double b)
+{
+    const size_t ns = d->nstate;
+    const int m = rs->m;
+    double *ysub = rs->ysub, *tsub = rs->tsub;
+    /* sample times: tsub[0..m-1] the sub-interval middles, tsub[m] the middle */
+    for (int j = 0; j < m; j++)
+        tsub[j] = rw_line_time_at(d->line, a + (j + 0.5) * (b - a) / m);
+    tsub[m] = rw_line_time_at(d->line, 0.5 * (a + b));
+    int next = 0, mid_done = 0; /* sub-interval middles filled; the middle filled */
+    for (;;) {
+        /* the samples inside the last step [tprev, t] (each from the same two states) */
+        while (next < m && tsub[next] <= rs->t) {
+            interpolate_state(ysub + (size_t)next * ns, rs->yprev, d->y, ns, rs->tprev, rs->t, tsub[next]);
+            next++;
+        }
+        if (!mid_done && tsub[m] <= rs->t) {
+            interpolate_state(ysub + (size_t)m * ns, rs->yprev, d->y, ns, rs->tprev, rs->t, tsub[m]);
+            mid_done = 1;
+        }
+        if (next >= m && mid_done)
+            return 0;
+        if (rs->t >= rs->t_end) { /* rounding at the end of the run: the last state */
+            for (; next < m; next++)
+                memcpy(ysub + (size_t)next * ns, d->y, ns * sizeof *d->y);
+            if (!mid_done)
+                memcpy(ysub + (size_t)m * ns, d->y, ns * sizeof *d->y);
+            return 0;
+        }
+        memcpy(rs->yprev, d->y, ns * sizeof *rs->yprev);
+        rs->tprev = rs->t;
+        int st = run_step(d, rs, rs->landing ? tsub[m] : rs->t_end);
+        if (st != GSL_SUCCESS)
+            return d->err ? d->err
+                          : RW_ERROR(RW_ENUMERIC, "dynamics: integrator failed (%s) at s = %.1f m, t = %.3f s",
+                                     gsl_strerror(st), 0.5 * (a + b), rs->t);
+    }
+}
+
 int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress_fn progress, void *pctx)
 {
     int rc = 0;
@@ -1662,15 +1825,15 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
     d->err = 0;
     double w0 = wall_seconds();
     clock_t c0 = clock();
-    gsl_odeiv2_system sys = {gsl_rhs, gsl_jac, d->nstate, d};
-    int fixed = d->opt.stepper == RW_DYN_STEP_RK4;
-    gsl_odeiv2_driver *drv = gsl_odeiv2_driver_alloc_y_new(&sys, stepper_type(d->opt.stepper), d->opt.h_init,
-                                                           d->opt.atol, d->opt.rtol);
-    if (!drv)
+    run_state rs = {.sys = {gsl_rhs, gsl_jac, d->nstate, d}, .fixed = d->opt.stepper == RW_DYN_STEP_RK4};
+    rs.drv = gsl_odeiv2_driver_alloc_y_new(&rs.sys, stepper_type(d->opt.stepper), d->opt.h_init, d->opt.atol,
+                                           d->opt.rtol);
+    if (!rs.drv)
         return RW_ERROR(RW_ENOMEM, "dynamics: GSL driver");
-    gsl_odeiv2_driver_set_hmax(drv, d->opt.h_max);
-    double t = rw_line_time_at(d->line, s0), t_begin = t;
-    d->last_t = t;
+    gsl_odeiv2_driver_set_hmax(rs.drv, d->opt.h_max);
+    rs.t = rw_line_time_at(d->line, s0);
+    double t_begin = rs.t;
+    d->last_t = rs.t;
     /* Sampling.  Classic (sub_sample_distance 0): the integrator lands on the middle of
      * every sample interval [a, b] and that state stands for it (ds = b - a).
      * Sub-sampled (sub_sample_distance > 0): the integrator takes its own steps and the
@@ -1681,108 +1844,53 @@ int rw_dynamics_run(rw_dynamics *d, const rw_contact_sink *sink, rw_dyn_progress
      * the states at the middles of its m sub-intervals (ds = (b - a) / m each), so that
      * short events are integrated by the damage sinks instead of being hit or missed by
      * one sample (docs/performance.md, sampling). */
-    const int landing = !(d->opt.sub_sample_distance > 0);
+    rs.landing = !(d->opt.sub_sample_distance > 0);
     double dsamp = d->opt.sample_distance;
-    int m = 1;
-    if (!landing && d->opt.sub_sample_distance < dsamp)
-        m = (int)ceil(dsamp / d->opt.sub_sample_distance - 1e-9);
+    rs.m = 1;
+    if (!rs.landing && d->opt.sub_sample_distance < dsamp)
+        rs.m = (int)ceil(dsamp / d->opt.sub_sample_distance - 1e-9);
+    const int m = rs.m;
     const size_t ns = d->nstate;
-    double *yprev = malloc(ns * sizeof *yprev), *ysub = malloc((size_t)(m + 1) * ns * sizeof *ysub);
-    double *tsub = malloc((size_t)(m + 1) * sizeof *tsub);
-    if (!yprev || !ysub || !tsub) {
+    rs.yprev = malloc(ns * sizeof *rs.yprev);
+    rs.ysub = malloc((size_t)(m + 1) * ns * sizeof *rs.ysub);
+    rs.tsub = malloc((size_t)(m + 1) * sizeof *rs.tsub);
+    if (!rs.yprev || !rs.ysub || !rs.tsub) {
         rc = RW_ERROR(RW_ENOMEM, "dynamics: sample buffers");
         goto cleanup;
     }
-    memcpy(yprev, d->y, ns * sizeof *yprev);
-    double tprev = t, t_end = rw_line_time_at(d->line, s1);
+    memcpy(rs.yprev, d->y, ns * sizeof *rs.yprev);
+    rs.tprev = rs.t;
+    rs.t_end = rw_line_time_at(d->line, s1);
     size_t nsamp = (size_t)ceil((s1 - s0) / dsamp - 1e-9);
     for (size_t k = 0; k < nsamp; k++) {
         double a = s0 + (double)k * dsamp, b = a + dsamp;
         if (b > s1) b = s1;
-        /* sample times: tsub[0..m-1] the sub-interval middles, tsub[m] the middle */
-        for (int j = 0; j < m; j++)
-            tsub[j] = rw_line_time_at(d->line, a + (j + 0.5) * (b - a) / m);
-        tsub[m] = rw_line_time_at(d->line, 0.5 * (a + b));
-        size_t steps0 = drv->e->count;
-        int next = 0, mid_done = 0; /* sub-interval middles filled; the middle filled */
-        for (;;) {
-            /* the samples inside the last step [tprev, t] (each from the same two states) */
-            while (next < m && tsub[next] <= t) {
-                interpolate_state(ysub + (size_t)next * ns, yprev, d->y, ns, tprev, t, tsub[next]);
-                next++;
-            }
-            if (!mid_done && tsub[m] <= t) {
-                interpolate_state(ysub + (size_t)m * ns, yprev, d->y, ns, tprev, t, tsub[m]);
-                mid_done = 1;
-            }
-            if (next >= m && mid_done)
-                break;
-            if (t >= t_end) { /* rounding at the end of the run: the last state */
-                for (; next < m; next++)
-                    memcpy(ysub + (size_t)next * ns, d->y, ns * sizeof *d->y);
-                if (!mid_done)
-                    memcpy(ysub + (size_t)m * ns, d->y, ns * sizeof *d->y);
-                break;
-            }
-            memcpy(yprev, d->y, ns * sizeof *yprev);
-            tprev = t;
-            int st = GSL_SUCCESS;
-            const double t1 = landing ? tsub[m] : t_end;
-            if (fixed && landing) {
-                unsigned long nst = (unsigned long)ceil((t1 - t) / d->opt.h_max - 1e-9);
-                if (nst < 1) nst = 1;
-                st = gsl_odeiv2_driver_apply_fixed_step(drv, &t, (t1 - t) / (double)nst, nst, d->y);
-            } else if (fixed) {
-                double h = fmin(d->opt.h_max, t_end - t);
-                st = gsl_odeiv2_evolve_apply_fixed_step(drv->e, NULL, drv->s, &sys, &t, h, d->y);
-            } else {
-                int retries = 0;
-                for (;;) {
-                    if (drv->h > d->opt.h_max)
-                        drv->h = d->opt.h_max;
-                    st = gsl_odeiv2_evolve_apply(drv->e, drv->c, drv->s, &sys, &t, t1, &drv->h, d->y);
-                    if (st == GSL_SUCCESS) {
-                        d->err = 0;
-                        break;
-                    }
-                    if (++retries > 30 || drv->h < 1e-10)
-                        break;
-                    drv->h *= 0.25;      /* failed trial (see gsl_rhs): retry smaller */
-                    gsl_odeiv2_step_reset(drv->s);
-                    gsl_odeiv2_evolve_reset(drv->e);
-                }
-            }
-            if (st != GSL_SUCCESS) {
-                rc = d->err ? d->err
-                            : RW_ERROR(RW_ENUMERIC, "dynamics: integrator failed (%s) at s = %.1f m, t = %.3f s",
-                                       gsl_strerror(st), 0.5 * (a + b), t);
-                goto cleanup;
-            }
-        }
-        d->last_t = t;
-        if (m > 1 && drv->e->count - steps0 >= (size_t)m) {
+        size_t steps0 = rs.drv->e->count;
+        RW_TRY(run_interval(d, &rs, a, b));
+        d->last_t = rs.t;
+        if (m > 1 && rs.drv->e->count - steps0 >= (size_t)m) {
             for (int j = 0; j < m; j++)
-                RW_TRY(emit_samples(d, tsub[j], ysub + (size_t)j * ns, (b - a) / m, sink));
+                RW_TRY(emit_samples(d, rs.tsub[j], rs.ysub + (size_t)j * ns, (b - a) / m, sink));
             d->stats.sub_sampled++;
         } else {
-            RW_TRY(emit_samples(d, tsub[m], ysub + (size_t)m * ns, b - a, sink));
+            RW_TRY(emit_samples(d, rs.tsub[m], rs.ysub + (size_t)m * ns, b - a, sink));
         }
         if (progress) {
             double sm = 0.5 * (a + b);
-            rw_dyn_progress pg = {t, sm, rw_line_speed(d->line, sm), (b - s0) / (s1 - s0), d->stats.samples};
+            rw_dyn_progress pg = {rs.t, sm, rw_line_speed(d->line, sm), (b - s0) / (s1 - s0), d->stats.samples};
             RW_TRY(progress(pctx, &pg));
         }
     }
-    d->stats.sim_time = t - t_begin;
-    d->stats.steps = drv->e->count;
-    d->stats.failed_steps = drv->e->failed_steps;
+    d->stats.sim_time = rs.t - t_begin;
+    d->stats.steps = rs.drv->e->count;
+    d->stats.failed_steps = rs.drv->e->failed_steps;
     d->stats.distance = s1 - s0;
 cleanup:
     d->stats.wall_time = wall_seconds() - w0;
     d->stats.cpu_time = (double)(clock() - c0) / CLOCKS_PER_SEC;
-    free(yprev);
-    free(ysub);
-    free(tsub);
-    gsl_odeiv2_driver_free(drv);
+    free(rs.yprev);
+    free(rs.ysub);
+    free(rs.tsub);
+    gsl_odeiv2_driver_free(rs.drv);
     return rc;
 }
