@@ -140,6 +140,29 @@ static void test_min(void **state)
     assert_int_equal(rw_min_brent(parabola, &c, xs, fs, &tol, NULL, NULL), RW_BRACKET_MAXITER);
 }
 
+/* (x - 0.3)^2 + 1 on [a, b] from an interior point: Brent to the width asked for, the
+ * end where the minimum lies outside, and the error of f. */
+static void test_min_in(void **state)
+{
+    (void)state;
+    counted c = {0, NAN, INFINITY};
+    rw_bracket_tol tol = {.xabs = 1e-6, .max_iter = 100};
+    double x, f;
+    assert_int_equal(rw_min_brent_in(parabola, &c, -1, 0, 1.09, 2, &tol, &x, &f), RW_BRACKET_CONVERGED);
+    assert_true(fabs(x - 0.3) < 1e-6 && fabs(f - 1) < 1e-12);
+    /* the minimum left of [0.5, 2]: the lower end */
+    assert_int_equal(rw_min_brent_in(parabola, &c, 0.5, 1, 1.49, 2, &tol, &x, &f), RW_BRACKET_NONE);
+    assert_true(x == 0.5 && f == (0.5 - 0.3) * (0.5 - 0.3) + 1);
+    /* right of [-2, 0]: the upper end */
+    assert_int_equal(rw_min_brent_in(parabola, &c, -2, -1, 2.69, 0, &tol, &x, &f), RW_BRACKET_NONE);
+    assert_true(x == 0 && fabs(f - 1.09) < 1e-15);
+    counted bad = {0, NAN, 1.5};
+    tol.xabs = 1e-14;
+    assert_int_equal(rw_min_brent_in(square_minus_2, &bad, -1, 0, -2, 2, &tol, &x, &f), RW_ENUMERIC);
+    assert_non_null(strstr(rw_error_message(), "beyond 1.5"));
+    rw_error_clear();
+}
+
 int main(void)
 {
     rw_error_init_gsl();
@@ -149,6 +172,7 @@ int main(void)
         cmocka_unit_test(test_illinois),
         cmocka_unit_test(test_illinois_outcomes),
         cmocka_unit_test(test_min),
+        cmocka_unit_test(test_min_in),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

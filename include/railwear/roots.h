@@ -30,6 +30,14 @@ int rw_root_brent(rw_fn1 f, void *ctx, double lo, double hi, const rw_bracket_to
 int rw_min_brent(rw_fn1 f, void *ctx, const double x[3], const double fx[3], const rw_bracket_tol *tol,
                  double *xmin, double *fmin);
 
+/* Minimum of f on [a, b] from an interior point x with its value fx: f is evaluated
+ * at a and b, then rw_min_brent runs when fx is below both.  Otherwise the lowest of
+ * the three points comes back (the minimum at an end of [a, b]) with
+ * RW_BRACKET_NONE.  *xmin, *fmin: the best point (both needed); a negative return
+ * is the error of f. */
+int rw_min_brent_in(rw_fn1 f, void *ctx, double a, double x, double fx, double b, const rw_bracket_tol *tol,
+                    double *xmin, double *fmin);
+
 /* Illinois method (modified regula falsi; Dowell & Jarratt 1971, docs/references.md)
  * on a bracket [a, b] with fa, fb of opposite signs (else RW_BRACKET_NONE, f not
  * called): the secant point replaces the end of its sign, and the value kept at

@@ -106,3 +106,17 @@ int rw_min_brent(rw_fn1 f, void *ctx, const double x[3], const double fx[3], con
     gsl_min_fminimizer_free(m);
     return rc;
 }
+
+int rw_min_brent_in(rw_fn1 f, void *ctx, double a, double x, double fx, double b, const rw_bracket_tol *tol,
+                    double *xmin, double *fmin)
+{
+    double xs[3] = {a, x, b}, fs[3] = {NAN, fx, NAN};
+    RW_CHECK(f(ctx, a, &fs[0]));
+    RW_CHECK(f(ctx, b, &fs[2]));
+    int best = fs[0] < fs[1] ? (fs[0] < fs[2] ? 0 : 2) : (fs[1] < fs[2] ? 1 : 2);
+    *xmin = xs[best];
+    *fmin = fs[best];
+    if (best != 1)
+        return RW_BRACKET_NONE;
+    return rw_min_brent(f, ctx, xs, fs, tol, xmin, fmin);
+}
