@@ -5,8 +5,15 @@
 #include <stddef.h>
 
 #include "railwear/error.h"
+#include "railwear/roots.h"
 
 #define SCAN_STEP 2.5e-5 /* m: scan step along the flank when looking for a level */
+
+static int z_of_s(void *ctx, double s, double *z)
+{
+    rw_profile_eval(ctx, s, NULL, z, NULL, NULL, NULL);
+    return 0;
+}
 
 /* Lowest point of the wheel (flange vertex), refined inside its spline segment.
  * Returns 0 when it is an interior minimum, 1 when it lies at a profile end. */
@@ -19,28 +26,26 @@ static int vertex(const rw_profile *p, double *yv, double *zv)
             k = i;
     if (k == 0 || k == n - 1)
         return 1;
-    /* golden-section on z(s) over the two neighbouring segments */
-    double a = s[k - 1], b = s[k + 1];
-    const double g = 0.6180339887498949;
-    double c = b - g * (b - a), d = a + g * (b - a), zc, zd;
-    rw_profile_eval(p, c, NULL, &zc, NULL, NULL, NULL);
-    rw_profile_eval(p, d, NULL, &zd, NULL, NULL, NULL);
-    for (int it = 0; it < 80 && b - a > 1e-12; it++) {
-        if (zc < zd) {
-            b = d;
-            d = c;
-            zd = zc;
-            c = b - g * (b - a);
-            rw_profile_eval(p, c, NULL, &zc, NULL, NULL, NULL);
-        } else {
-            a = c;
-            c = d;
-            zc = zd;
-            d = a + g * (b - a);
-            rw_profile_eval(p, d, NULL, &zd, NULL, NULL, NULL);
-        }
-    }
-    rw_profile_eval(p, 0.5 * (a + b), yv, zv, NULL, NULL, NULL);
+    /* Brent's minimum of z(s) over the two neighbouring segments, to 1e-12 m */
+    double sm = s[k], zm;
+    z_of_s((void *)p, sm, &zm);
+    rw_bracket_tol tol = {.xabs = 1e-12, .max_iter = 80};
+    rw_min_brent_in(z_of_s, (void *)p, s[k - 1], sm, zm, s[k + 1], &tol, &sm, &zm);
+    rw_profile_eval(p, sm, yv, zv, NULL, NULL, NULL);
+    return 0;
+}
+
+typedef struct level_ctx {
+    const rw_profile *p;
+    rw_profile_cursor cur;
+    double zl;
+} level_ctx;
+
+static int level_f(void *ctx, double y, double *f)
+{
+    level_ctx *c = ctx;
+    rw_profile_z_at_y_cursor(c->p, &c->cur, y, f, NULL, NULL);
+    *f -= c->zl;
     return 0;
 }
 
@@ -48,9 +53,9 @@ static int vertex(const rw_profile *p, double *yv, double *zv)
  * level zl; NaN when it does not. */
 static double level_y(const rw_profile *p, double y0, double y1, double zl)
 {
-    rw_profile_cursor cur = RW_PROFILE_CURSOR_INIT;
+    level_ctx c = {p, RW_PROFILE_CURSOR_INIT, zl};
     double dir = y1 > y0 ? 1.0 : -1.0, ya = y0, za;
-    if (rw_profile_z_at_y_cursor(p, &cur, ya, &za, NULL, NULL) != 0)
+    if (rw_profile_z_at_y_cursor(p, &c.cur, ya, &za, NULL, NULL) != 0)
         return NAN;
     double fa = za - zl;
     if (fa == 0.0)
@@ -58,24 +63,15 @@ static double level_y(const rw_profile *p, double y0, double y1, double zl)
     size_t nstep = (size_t)ceil(fabs(y1 - y0) / SCAN_STEP);
     for (size_t k = 1; k <= nstep; k++) {
         double yb = (k == nstep) ? y1 : y0 + dir * SCAN_STEP * (double)k, zb;
-        if (rw_profile_z_at_y_cursor(p, &cur, yb, &zb, NULL, NULL) != 0)
+        if (rw_profile_z_at_y_cursor(p, &c.cur, yb, &zb, NULL, NULL) != 0)
             return NAN;
         double fb = zb - zl;
         if ((fa < 0) != (fb < 0) || fb == 0.0) {
-            /* bisection to 1e-12 m */
-            double lo = ya, hi = yb, flo = fa;
-            for (int it = 0; it < 60 && fabs(hi - lo) > 1e-12; it++) {
-                double mid = 0.5 * (lo + hi), zm;
-                rw_profile_z_at_y_cursor(p, &cur, mid, &zm, NULL, NULL);
-                double fm = zm - zl;
-                if ((fm < 0) == (flo < 0)) {
-                    lo = mid;
-                    flo = fm;
-                } else {
-                    hi = mid;
-                }
-            }
-            return 0.5 * (lo + hi);
+            /* Brent's root in the scan step, to 1e-12 m */
+            rw_bracket_tol tol = {.xabs = 1e-12, .max_iter = 60};
+            double yl, fl;
+            int rc = rw_root_brent(level_f, &c, fmin(ya, yb), fmax(ya, yb), &tol, &yl, &fl);
+            return rc == RW_BRACKET_CONVERGED || rc == RW_BRACKET_MAXITER ? yl : NAN;
         }
         ya = yb;
         fa = fb;
