@@ -6,6 +6,7 @@
 #include "railwear/profgen.h"
 
 #include <ctype.h>
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,6 +17,7 @@
 
 #include "railwear/error.h"
 #include "railwear/refdims.h"
+#include "railwear/roots.h"
 #include "railwear/vec.h"
 
 #define SAMPLE_DS 0.1 /* mm */
@@ -369,21 +371,31 @@ int rw_profgen_60e1_eval(double y, double *z, double *dzdy)
     return sec;
 }
 
+typedef struct width_ctx {
+    head_def h;
+    double w;
+} width_ctx;
+
+/* R3/flank tangent point minus the half width, for R2 ending at y2 (mm). */
+static int width_residual(void *ctx, double y2, double *f)
+{
+    width_ctx *c = ctx;
+    head_geo g;
+    c->h.y2 = y2;
+    head_geometry(&c->h, &g);
+    *f = g.p3y - c->w;
+    return 0;
+}
+
 /* Head with the R2 arc end y2 chosen so that the R3/flank tangent point lies at half
- * width w (bisection on y2). */
+ * width w (Brent's root on y2, to the last digits). */
 static head_def head_with_width(head_def h, double w)
 {
-    double lo = h.y1 + 0.5, hi = w - 0.5;
-    for (int it = 0; it < 100; it++) {
-        head_geo g;
-        h.y2 = 0.5 * (lo + hi);
-        head_geometry(&h, &g);
-        if (g.p3y < w)
-            lo = h.y2;
-        else
-            hi = h.y2;
-    }
-    h.y2 = 0.5 * (lo + hi);
+    width_ctx c = {h, w};
+    rw_bracket_tol tol = {.xrel = 2 * DBL_EPSILON, .max_iter = 100};
+    double y2 = NAN, f;
+    rw_root_brent(width_residual, &c, h.y1 + 0.5, w - 0.5, &tol, &y2, &f);
+    h.y2 = y2;
     return h;
 }
 
