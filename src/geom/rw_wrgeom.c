@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "railwear/error.h"
+#include "railwear/roots.h"
 
 #define MAX_CAND 48         /* local minima kept during one scan */
 #define ROLL_TOL 1e-12      /* |G_left - G_right| at convergence, m */
@@ -617,6 +618,14 @@ const rw_cfg_schema rw_wrgeom_schema = {.name = "contact_geometry",
 
 /* ---- construction ------------------------------------------------------------------ */
 
+static int neg_z(void *ctx, double s, double *f)
+{
+    double z;
+    rw_profile_eval(ctx, s, NULL, &z, NULL, NULL, NULL);
+    *f = -z;
+    return 0;
+}
+
 /* Gauge point of an (inclined) rail: first point on the gauge side gauge_height
  * below the highest point.  Returns its lateral coordinate. */
 static int rail_gauge_point(const rw_profile *rail, double h, double *y_out)
@@ -628,19 +637,14 @@ static int rail_gauge_point(const rw_profile *rail, double h, double *y_out)
     for (i = 1; i < n; ++i)
         if (z[i] > z[itop])
             itop = i;
-    /* refine the top on the spline (golden section over the neighbouring knots) */
+    /* refine the top on the spline: Brent's minimum of -z over the neighbouring knots */
     {
-        double a = s[itop > 0 ? itop - 1 : 0], b = s[itop + 1 < n ? itop + 1 : n - 1];
-        for (it = 0; it < 100 && b - a > 1e-12; ++it) {
-            double m1 = a + 0.381966 * (b - a), m2 = b - 0.381966 * (b - a), z1, z2;
-            rw_profile_eval(rail, m1, NULL, &z1, NULL, NULL, NULL);
-            rw_profile_eval(rail, m2, NULL, &z2, NULL, NULL, NULL);
-            if (z1 > z2)
-                b = m2;
-            else
-                a = m1;
-        }
-        rw_profile_eval(rail, 0.5 * (a + b), NULL, &ztop, NULL, NULL, NULL);
+        double st = s[itop], fz;
+        rw_bracket_tol tol = {.xabs = 1e-12, .max_iter = 100};
+        neg_z((void *)rail, st, &fz);
+        rw_min_brent_in(neg_z, (void *)rail, s[itop > 0 ? itop - 1 : 0], st, fz, s[itop + 1 < n ? itop + 1 : n - 1],
+                        &tol, &st, &fz);
+        ztop = -fz;
     }
     target = ztop - h;
     for (i = itop; i > 0 && z[i - 1] >= target; --i)
