@@ -1546,32 +1546,17 @@ static void probe_shift(shift_ctx *c, double g0, double max_shift, shift_probe *
     }
 }
 
-/* The root in the bracket of the probes by the Illinois method; 0 when it fails
- * (bracketed cleared where the contact cannot be evaluated).  Not rw_root_illinois:
- * the secant point is written b - gb (b - a) / (gb - ga), the kept end is halved
- * from the first step and the 1 um width is tested after the update; in the same
- * arithmetic as the spin's the accepted shifts move by up to 0.7 um and a run with
- * wear sub-steps changes (florence one way, 3 sub-steps: 422.83 -> 423.85 km). */
+/* The root in the bracket of the probes by the Illinois method (roots.h), to tol in
+ * the force or a 1 um bracket; 0 when it fails (bracketed cleared where the contact
+ * cannot be evaluated). */
 static int refine_shift(shift_ctx *c, shift_probe *pr, double tol, double *x)
 {
-    double a = pr->a, ga = pr->ga, b = pr->b, gb = pr->gb;
-    for (int it = 0; it < 60 && fabs(gb) > tol && fabs(b - a) > 1e-6; it++) {
-        double cx = b - gb * (b - a) / (gb - ga), gc;
-        if (shift_residual(c, cx, &gc) < 0) {
-            pr->bracketed = 0;
-            return 0;
-        }
-        if (gc * gb < 0) {
-            a = b;
-            ga = gb;
-        } else {
-            ga *= 0.5;
-        }
-        b = cx;
-        gb = gc;
-    }
-    *x = b;
-    return fabs(gb) <= tol || fabs(b - a) <= 1e-6;
+    rw_bracket_tol bt = {.xabs = 1e-6, .ftol = tol, .max_iter = 60};
+    double g;
+    int rc = rw_root_illinois(shift_residual, c, pr->a, pr->ga, pr->b, pr->gb, &bt, x, &g);
+    if (rc < 0)
+        pr->bracketed = 0;
+    return rc == RW_BRACKET_CONVERGED;
 }
 
 /* No sign change: the recorded force is the largest the flank can give (the contact
