@@ -1179,6 +1179,18 @@ static int eval_pair(const rw_dynamics *d, size_t k, const track_ctx *tc, const 
 
 /* ---- equations of motion --------------------------------------------------------------- */
 
+/* Force of a damper c: on the relative velocity vel, or in series with a spring ks
+ * (Maxwell element) on the displacement disp less the damper stroke y[u], whose
+ * rate goes to f[u]. */
+static double damper_force(const double *y, double *f, int u, double ks, double c, double disp, double vel)
+{
+    if (u < 0)
+        return c * vel;
+    double fd = ks * (disp - y[u]);
+    f[u] = fd / c;
+    return fd;
+}
+
 static int rhs_eval(rw_dynamics *d, double t, const double *y, double *f)
 {
     track_ctx tc;
@@ -1211,20 +1223,8 @@ static int rhs_eval(rw_dynamics *d, double t, const double *y, double *f)
         double vdy = (qj[2] + aj * qj[3]) - (qi[2] + ai * qi[3]);
         double vdpsi = qj[3] - qi[3], vdx = -r->y * vdpsi;
         double Fy = -r->ky * dy, Fx = -r->kx * dx, M = -r->krz * dpsi - r->crz * vdpsi;
-        if (r->uy >= 0) {
-            double fd = r->kys * (dy - y[r->uy]);
-            Fy -= fd;
-            f[r->uy] = fd / r->cy;
-        } else {
-            Fy -= r->cy * vdy;
-        }
-        if (r->ux >= 0) {
-            double fd = r->kxs * (dx - y[r->ux]);
-            Fx -= fd;
-            f[r->ux] = fd / r->cx;
-        } else {
-            Fx -= r->cx * vdx;
-        }
+        Fy -= damper_force(y, f, r->uy, r->kys, r->cy, dy, vdy);
+        Fx -= damper_force(y, f, r->ux, r->kxs, r->cx, dx, vdx);
         if (r->bump_k > 0 && fabs(dy) > r->bump_c)
             Fy -= r->bump_k * (fabs(dy) - r->bump_c) * (dy > 0 ? 1 : -1);
         /* virtual work: dY = dy + a dpsi, dX = -y dpsi */
