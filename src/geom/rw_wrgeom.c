@@ -179,7 +179,10 @@ static double sep_fast(const side_geom *sg, int s, const pose *p, double u)
 }
 
 /* Brent's minimiser (golden section + parabolic steps) on [a, b] of the exact
- * separation (exact = 1) or of the table one (exact = 0). */
+ * separation (exact = 1) or of the table one (exact = 0).  Not rw_min_brent: GSL's
+ * Brent steps no less than 1.5e-8 |u| (about 1e-9 m here), above the 1e-10 m the
+ * exact phase asks for, so it runs to max_iter; on it rw_wrgeom_solve took 3 to 4
+ * times as long and contact points moved by up to 1.3e-5 mm. */
 static double brent_min(const side_geom *sg, int s, const pose *p, double a, double b, double x0,
                         double f0, double *fmin, rw_profile_cursor *rc, int exact, double tol)
 {
