@@ -154,6 +154,18 @@ static int print_error(int rc)
     return rw_error_exit_status(rc);
 }
 
+/* The output directory: --out as given, else out/<name of the file at path>. */
+static void out_dir_of(char *buf, size_t n, const char *given, const char *path)
+{
+    if (given) {
+        snprintf(buf, n, "%s", given);
+    } else {
+        char stem[256];
+        rw_path_stem(stem, sizeof stem, path);
+        snprintf(buf, n, "out/%s", stem);
+    }
+}
+
 static int run_main_job(rw_run_options *opt)
 {
     rw_case c;
@@ -168,13 +180,7 @@ static int run_main_job(rw_run_options *opt)
         return 0;
     }
     char out_dir[4096];
-    if (opt->out_dir) {
-        snprintf(out_dir, sizeof out_dir, "%s", opt->out_dir);
-    } else {
-        char stem[256];
-        rw_path_stem(stem, sizeof stem, opt->config_path);
-        snprintf(out_dir, sizeof out_dir, "out/%s", stem);
-    }
+    out_dir_of(out_dir, sizeof out_dir, opt->out_dir, opt->config_path);
     rc = rw_mkdir_p(out_dir);
     if (rc < 0) {
         rw_case_free(&c);
@@ -275,13 +281,7 @@ static int run_sweep(rw_run_options *opt, const sweep_options *so)
         return 1;
     }
     char root[4096];
-    if (opt->out_dir) {
-        snprintf(root, sizeof root, "%s", opt->out_dir);
-    } else {
-        char stem[256];
-        rw_path_stem(stem, sizeof stem, so->path);
-        snprintf(root, sizeof root, "out/%s", stem);
-    }
+    out_dir_of(root, sizeof root, opt->out_dir, so->path);
     int status = 0;
     if (strcmp(text, "all") == 0) {
         for (size_t i = 0; i < count; i++) {
@@ -311,128 +311,173 @@ static int run_sweep(rw_run_options *opt, const sweep_options *so)
 const char *__lsan_default_suppressions(void);
 const char *__lsan_default_suppressions(void) { return "leak:libOSMesa.so\n"; }
 
-int main(int argc, char **argv)
+enum { GO_ON = -1 }; /* the arguments so far leave the main job to run */
+
+/* What the command line of the main job asks for. */
+typedef struct main_args {
+    rw_run_options opt;
+    rw_cli_set_storage set_storage;
+    sweep_options so;
+    int help_config, markdown;
+} main_args;
+
+/* `railwear COMMAND ...` and `railwear help [COMMAND]`: the exit status, or GO_ON
+ * when argv[1] names no command. */
+static int run_command(int argc, char **argv)
 {
-    static rw_run_options opt;
-    static rw_cli_set_storage set_storage;
-    int help_config = 0, markdown = 0;
-    sweep_options so = {0};
-
-    rw_error_init_gsl();
-    if (rw_signal_install() < 0)
-        rw_log_warn("%s", rw_error_message());
-
-    if (argc > 1 && argv[1][0] != '-') {
-        const rw_command *cmd = find_command(argv[1]);
-        if (cmd)
-            return cmd->run(argc - 1, argv + 1);
-        if (strcmp(argv[1], "help") == 0) {
-            if (argc > 2) {
-                cmd = find_command(argv[2]);
-                if (!cmd)
-                    return usage_error("unknown command '%s'", argv[2]);
-                char *sub[] = {argv[2], (char *)"--help", NULL};
-                return cmd->run(2, sub);
-            }
-            print_help(stdout);
-            return 0;
-        }
+    if (argc <= 1 || argv[1][0] == '-')
+        return GO_ON;
+    const rw_command *cmd = find_command(argv[1]);
+    if (cmd)
+        return cmd->run(argc - 1, argv + 1);
+    if (strcmp(argv[1], "help") != 0)
+        return GO_ON;
+    if (argc > 2) {
+        cmd = find_command(argv[2]);
+        if (!cmd)
+            return usage_error("unknown command '%s'", argv[2]);
+        char *sub[] = {argv[2], (char *)"--help", NULL};
+        return cmd->run(2, sub);
     }
+    print_help(stdout);
+    return 0;
+}
 
+/* One argument of the main job: GO_ON, or the exit status. */
+static int take_arg(main_args *a, const rw_cli_parser *p, int id)
+{
+    rw_run_options *opt = &a->opt;
+    const char *v = p->value;
+    switch (id) {
+    case O_HELP:
+        print_help(stdout);
+        return 0;
+    case O_VERSION:
+        printf("railwear %s\n", RW_VERSION);
+        return 0;
+    case O_OUT:
+        if (!v || !v[0])
+            return usage_error("%s needs a directory", "--out");
+        opt->out_dir = v;
+        break;
+    case O_SET:
+        if (rw_cli_add_override(opt->overrides, &opt->n_overrides, a->set_storage, v) < 0)
+            return usage_error("%s", rw_error_message());
+        break;
+    case O_THREADS: { /* -j N, -jN (as make), --threads N, --threads=N */
+        char *end = NULL;
+        errno = 0;
+        long n = v ? strtol(v, &end, 10) : 0;
+        if (!v || end == v || *end || errno || n < 1 || n > 4096)
+            return usage_error("--threads needs a whole number from 1 to 4096, got '%s'", v ? v : "");
+        opt->threads = (int)n;
+        break;
+    }
+    case O_QUIET: opt->quiet = 1; break;
+    case O_VERBOSE: opt->verbose = 1; break;
+    case O_CHECK: opt->check = 1; break;
+    case O_RESUME: opt->resume = 1; break;
+    case O_SWEEP:
+        if (!v || !v[0])
+            return usage_error("%s needs a sweep file (YAML)", "--sweep");
+        a->so.path = v;
+        break;
+    case O_TASK_INDEX:
+        if (!v || !v[0])
+            return usage_error("%s needs a task number from 0, or 'all'", "--task-index");
+        a->so.index_text = v;
+        break;
+    case O_LIST_TASKS: a->so.list = 1; break;
+    case O_HELP_CONFIG: a->help_config = 1; break;
+    case O_MARKDOWN: a->markdown = 1; break;
+    case RW_CLI_ARG:
+        if (opt->config_path)
+            return usage_error("unexpected argument '%s' (one CONFIG only)", v);
+        opt->config_path = v;
+        break;
+    default:
+        return usage_error("unknown option '%s'", p->text);
+    }
+    return GO_ON;
+}
+
+/* The options of the main job into a, the log level set: GO_ON, or the exit status. */
+static int parse_args(main_args *a, int argc, char **argv)
+{
     rw_cli_parser p;
     rw_cli_begin(&p, main_options, RW_CLI_NOPTS(main_options), argc, argv);
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
-        const char *v = p.value;
-        switch (id) {
-        case O_HELP:
-            print_help(stdout);
-            return 0;
-        case O_VERSION:
-            printf("railwear %s\n", RW_VERSION);
-            return 0;
-        case O_OUT:
-            if (!v || !v[0])
-                return usage_error("%s needs a directory", "--out");
-            opt.out_dir = v;
-            break;
-        case O_SET:
-            if (rw_cli_add_override(opt.overrides, &opt.n_overrides, set_storage, v) < 0)
-                return usage_error("%s", rw_error_message());
-            break;
-        case O_THREADS: { /* -j N, -jN (as make), --threads N, --threads=N */
-            char *end = NULL;
-            errno = 0;
-            long n = v ? strtol(v, &end, 10) : 0;
-            if (!v || end == v || *end || errno || n < 1 || n > 4096)
-                return usage_error("--threads needs a whole number from 1 to 4096, got '%s'", v ? v : "");
-            opt.threads = (int)n;
-            break;
-        }
-        case O_QUIET: opt.quiet = 1; break;
-        case O_VERBOSE: opt.verbose = 1; break;
-        case O_CHECK: opt.check = 1; break;
-        case O_RESUME: opt.resume = 1; break;
-        case O_SWEEP:
-            if (!v || !v[0])
-                return usage_error("%s needs a sweep file (YAML)", "--sweep");
-            so.path = v;
-            break;
-        case O_TASK_INDEX:
-            if (!v || !v[0])
-                return usage_error("%s needs a task number from 0, or 'all'", "--task-index");
-            so.index_text = v;
-            break;
-        case O_LIST_TASKS: so.list = 1; break;
-        case O_HELP_CONFIG: help_config = 1; break;
-        case O_MARKDOWN: markdown = 1; break;
-        case RW_CLI_ARG:
-            if (opt.config_path)
-                return usage_error("unexpected argument '%s' (one CONFIG only)", v);
-            opt.config_path = v;
-            break;
-        default:
-            return usage_error("unknown option '%s'", p.text);
-        }
+        int rc = take_arg(a, &p, id);
+        if (rc != GO_ON)
+            return rc;
     }
-
-    if (opt.quiet && opt.verbose)
+    if (a->opt.quiet && a->opt.verbose)
         return usage_error("%s", "--quiet and --verbose exclude each other");
-    if (opt.quiet) {
+    if (a->opt.quiet) {
         rw_log_set_level(RW_LOG_ERROR);
         rw_progress_set_quiet(1);
-    } else if (opt.verbose) {
+    } else if (a->opt.verbose) {
         rw_log_set_level(RW_LOG_DEBUG);
     }
-    if (markdown && !help_config)
+    if (a->markdown && !a->help_config)
         return usage_error("%s only goes with --help-config", "--markdown");
-    if (help_config) {
-        rw_cfg_print_help(stdout, &rw_case_schema, markdown);
+    return GO_ON;
+}
+
+/* A CONFIG that is no file but close to a command's name: a mistyped command, which
+ * reads better as that than as a missing file (exit status 1); else GO_ON. */
+static int mistyped_command(const char *config)
+{
+    if (strchr(config, '.') || strchr(config, '/') || rw_path_exists(config))
+        return GO_ON;
+    for (size_t i = 0; i < N_COMMANDS; i++)
+        if (rw_cfg_edit_distance(config, commands[i].name) <= 2) {
+            fprintf(stderr, "railwear: error: unknown command '%s'; did you mean '%s'?\n", config,
+                    commands[i].name);
+            return 1;
+        }
+    return GO_ON;
+}
+
+/* The campaign of CONFIG, or the sweep's tasks of it. */
+static int run_job(main_args *a)
+{
+    rw_run_options *opt = &a->opt;
+    const sweep_options *so = &a->so;
+    if (!so->path && (so->list || so->index_text))
+        return usage_error("%s needs --sweep FILE", so->list ? "--list-tasks" : "--task-index");
+    if (so->path && so->list)
+        return run_sweep(opt, so);
+    if (!opt->config_path)
+        return usage_error("%s", "no CONFIG file given (e.g. railwear config/florence_tram.yaml)");
+    if (opt->check && opt->resume)
+        return usage_error("%s", "--check and --resume exclude each other");
+    int rc = mistyped_command(opt->config_path);
+    if (rc != GO_ON)
+        return rc;
+#ifdef _OPENMP
+    if (opt->threads > 0)
+        omp_set_num_threads(opt->threads);
+#endif
+    if (so->path)
+        return run_sweep(opt, so);
+    return run_main_job(opt);
+}
+
+int main(int argc, char **argv)
+{
+    static main_args a;
+    rw_error_init_gsl();
+    if (rw_signal_install() < 0)
+        rw_log_warn("%s", rw_error_message());
+    int rc = run_command(argc, argv);
+    if (rc == GO_ON)
+        rc = parse_args(&a, argc, argv);
+    if (rc != GO_ON)
+        return rc;
+    if (a.help_config) {
+        rw_cfg_print_help(stdout, &rw_case_schema, a.markdown);
         return 0;
     }
-    if (!so.path && (so.list || so.index_text))
-        return usage_error("%s needs --sweep FILE", so.list ? "--list-tasks" : "--task-index");
-    if (so.path && so.list)
-        return run_sweep(&opt, &so);
-    if (!opt.config_path)
-        return usage_error("%s", "no CONFIG file given (e.g. railwear config/florence_tram.yaml)");
-    if (opt.check && opt.resume)
-        return usage_error("%s", "--check and --resume exclude each other");
-
-    /* A mistyped command name reads better as that than as a missing file. */
-    if (!strchr(opt.config_path, '.') && !strchr(opt.config_path, '/') && !rw_path_exists(opt.config_path)) {
-        for (size_t i = 0; i < N_COMMANDS; i++)
-            if (rw_cfg_edit_distance(opt.config_path, commands[i].name) <= 2) {
-                fprintf(stderr, "railwear: error: unknown command '%s'; did you mean '%s'?\n", opt.config_path,
-                        commands[i].name);
-                return 1;
-            }
-    }
-
-#ifdef _OPENMP
-    if (opt.threads > 0)
-        omp_set_num_threads(opt.threads);
-#endif
-    if (so.path)
-        return run_sweep(&opt, &so);
-    return run_main_job(&opt);
+    return run_job(&a);
 }

@@ -165,6 +165,66 @@ static void test_numbers(void **state)
     assert_int_equal(rw_cli_parse_double("y", "nan", &v), RW_EUSAGE);
 }
 
+/* The case commands' parser: the common options land in rw_cli_case, the
+ * command's own ones in its handler, a second CONFIG or a missing one is a usage
+ * error (exit status 1), a listing handled by the command ends with status 0. */
+enum { C_NOISE = 1, C_LIST };
+
+static const rw_cli_option case_table[] = {
+    {"noise", 0, 1, C_NOISE, "MM", "noise"},
+    {"list", 0, 0, C_LIST, NULL, "a listing"},
+    {"set", 0, 1, RW_CLI_CASE_SET, "KEY=VALUE", "override"},
+    {"cache", 0, 1, RW_CLI_CASE_CACHE, "DIR", "cache"},
+    {"wheel", 0, 1, RW_CLI_CASE_WHEEL, "NAME", "wheel"},
+    {"quiet", 'q', 0, RW_CLI_CASE_QUIET, NULL, "quiet"},
+};
+
+static int case_take(void *ctx, const rw_cli_parser *p, int id)
+{
+    double *noise = ctx;
+    if (id == C_NOISE)
+        return rw_cli_take_nonneg("t", "--noise needs a number >= 0, got ", p->value, noise);
+    return id == C_LIST ? RW_CLI_DONE : RW_CLI_NOT_MINE;
+}
+
+static int case_parse(rw_cli_case *c, double *noise, int argc, const char **words)
+{
+    char *argv[16];
+    argv[0] = (char *)"t";
+    for (int i = 0; i < argc; i++)
+        argv[i + 1] = (char *)words[i];
+    memset(c, 0, sizeof *c);
+    c->cmd = "t";
+    *noise = -1;
+    return rw_cli_case_parse(c, case_table, RW_CLI_NOPTS(case_table), argc + 1, argv, case_take, noise);
+}
+
+static void test_case_commands(void **state)
+{
+    (void)state;
+    static rw_cli_case c;
+    double noise;
+    const char *ok[] = {"--wheel", "leading_left", "a.yaml", "--set", "x.y=2", "-q", "--noise", "0.5", "--cache", "C"};
+    assert_int_equal(case_parse(&c, &noise, 10, ok), RW_CLI_RUN);
+    assert_string_equal(c.config, "a.yaml");
+    assert_string_equal(c.wheel, "leading_left");
+    assert_string_equal(c.cache_dir, "C");
+    assert_int_equal(c.quiet, 1);
+    assert_int_equal(c.n_overrides, 1);
+    assert_true(noise == 0.5);
+    const char *two[] = {"a.yaml", "b.yaml"};
+    assert_int_equal(case_parse(&c, &noise, 2, two), 1);
+    const char *none[] = {"--quiet"};
+    assert_int_equal(case_parse(&c, &noise, 1, none), 1);
+    const char *unknown[] = {"a.yaml", "--bogus"};
+    assert_int_equal(case_parse(&c, &noise, 2, unknown), 1);
+    const char *negative[] = {"a.yaml", "--noise", "-1"};
+    assert_int_equal(case_parse(&c, &noise, 3, negative), 1);
+    assert_true(noise == -1);
+    const char *listing[] = {"--list", "--bogus"};
+    assert_int_equal(case_parse(&c, &noise, 2, listing), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -176,6 +236,7 @@ int main(void)
         cmocka_unit_test(test_too_many_options),
         cmocka_unit_test(test_help_list),
         cmocka_unit_test(test_numbers),
+        cmocka_unit_test(test_case_commands),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -79,11 +79,42 @@ typedef char rw_cli_set_storage[RW_MAX_OVERRIDES][RW_CLI_SET_MAX];
  * RW_EUSAGE with a message when the text is malformed or there are too many. */
 int rw_cli_add_override(rw_cfg_override *ovr, size_t *n, rw_cli_set_storage storage, const char *text);
 
-/* What diagnose and synth treat alike: the CONFIG argument (one), a --set (id ==
- * set_id) and anything else as an unknown option.  0, or the exit status 1 after
- * "railwear CMD: error: ..." on stderr. */
-int rw_cli_case_arg(const rw_cli_parser *p, int id, int set_id, const char *cmd, const char **config,
-                    rw_cfg_override *ovr, size_t *n, rw_cli_set_storage storage);
+/* What the commands that run a case (diagnose, synth) take alike, under the ids
+ * below (a command's own ids stay under RW_CLI_CASE_SET): the CONFIG argument
+ * (one), --set (repeatable), --cache DIR, --wheel NAME, --quiet and --help (the
+ * command's usage on stdout).  Large (the --set texts): keep it static. */
+enum { RW_CLI_CASE_SET = 200, RW_CLI_CASE_CACHE, RW_CLI_CASE_WHEEL, RW_CLI_CASE_QUIET, RW_CLI_CASE_HELP };
+typedef struct rw_cli_case {
+    const char *cmd;
+    void (*usage)(FILE *fp);
+    const char *config;
+    const char *cache_dir;
+    const char *wheel;
+    int quiet;
+    size_t n_overrides;
+    rw_cfg_override ovr[RW_MAX_OVERRIDES];
+    rw_cli_set_storage storage;
+} rw_cli_case;
+
+/* What a case command's own handler of one argument returns besides 0 (taken) and
+ * an exit status > 0. */
+enum {
+    RW_CLI_DONE = -1,    /* the command's work done (a listing): exit 0 */
+    RW_CLI_NOT_MINE = -2, /* not a command's own option: CONFIG or a common one */
+    RW_CLI_RUN = -3       /* rw_cli_case_parse: every argument taken, run */
+};
+typedef int (*rw_cli_take_fn)(void *ctx, const rw_cli_parser *p, int id);
+
+/* Parse the arguments of a case command: each through take, the ones it leaves
+ * (RW_CLI_NOT_MINE) as the common ones; a CONFIG is required.  RW_CLI_RUN
+ * when all went well, else the exit status (0 after RW_CLI_DONE, 1 after
+ * "railwear CMD: error: ..." on stderr). */
+int rw_cli_case_parse(rw_cli_case *c, const rw_cli_option *opts, size_t nopts, int argc, char **argv,
+                      rw_cli_take_fn take, void *ctx);
+
+/* A finite number >= 0 from text into *out: 0, or when text is NULL or no such
+ * number the exit status 1 after "railwear CMD: error: MSG TEXT". */
+int rw_cli_take_nonneg(const char *cmd, const char *msg, const char *text, double *out);
 
 /* The number of option --name from text (inf, .inf, flat = infinity, with a sign);
  * RW_EUSAGE "--name: 'text' is not a number" otherwise. */

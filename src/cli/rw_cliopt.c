@@ -162,17 +162,52 @@ int rw_cli_add_override(rw_cfg_override *ovr, size_t *n, rw_cli_set_storage stor
     return 0;
 }
 
-int rw_cli_case_arg(const rw_cli_parser *p, int id, int set_id, const char *cmd, const char **config,
-                    rw_cfg_override *ovr, size_t *n, rw_cli_set_storage storage)
+/* One argument common to the case commands: 0, or the usage error's exit status. */
+static int case_arg(rw_cli_case *c, const rw_cli_parser *p, int id)
 {
-    if (id == set_id)
-        return rw_cli_add_override(ovr, n, storage, p->value) < 0 ? rw_cli_usage_error(cmd, rw_error_message(), NULL)
-                                                                  : 0;
-    if (id != RW_CLI_ARG)
-        return rw_cli_usage_error(cmd, "unknown option ", p->text);
-    if (*config)
-        return rw_cli_usage_error(cmd, "one CONFIG only; unexpected ", p->value);
-    *config = p->value;
+    const char *v = p->value;
+    switch (id) {
+    case RW_CLI_CASE_SET:
+        return rw_cli_add_override(c->ovr, &c->n_overrides, c->storage, v) < 0
+                   ? rw_cli_usage_error(c->cmd, rw_error_message(), NULL)
+                   : 0;
+    case RW_CLI_CASE_CACHE:
+        return (c->cache_dir = v) ? 0 : rw_cli_usage_error(c->cmd, "--cache needs a directory", NULL);
+    case RW_CLI_CASE_WHEEL:
+        return (c->wheel = v) ? 0 : rw_cli_usage_error(c->cmd, "--wheel needs a wheel name", NULL);
+    case RW_CLI_CASE_QUIET: c->quiet = 1; return 0;
+    case RW_CLI_CASE_HELP: c->usage(stdout); return RW_CLI_DONE;
+    case RW_CLI_ARG:
+        if (c->config)
+            return rw_cli_usage_error(c->cmd, "one CONFIG only; unexpected ", v);
+        c->config = v;
+        return 0;
+    default: return rw_cli_usage_error(c->cmd, "unknown option ", p->text);
+    }
+}
+
+int rw_cli_case_parse(rw_cli_case *c, const rw_cli_option *opts, size_t nopts, int argc, char **argv,
+                      rw_cli_take_fn take, void *ctx)
+{
+    rw_cli_parser p;
+    rw_cli_begin(&p, opts, nopts, argc, argv);
+    for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
+        int rc = take(ctx, &p, id);
+        if (rc == RW_CLI_NOT_MINE)
+            rc = case_arg(c, &p, id);
+        if (rc)
+            return rc == RW_CLI_DONE ? 0 : rc;
+    }
+    return c->config ? RW_CLI_RUN : rw_cli_usage_error(c->cmd, "no CONFIG given", NULL);
+}
+
+int rw_cli_take_nonneg(const char *cmd, const char *msg, const char *text, double *out)
+{
+    char *end = NULL;
+    double x = text ? strtod(text, &end) : NAN;
+    if (!text || end == text || *end || !(x >= 0) || !isfinite(x))
+        return rw_cli_usage_error(cmd, msg, text ? text : "");
+    *out = x;
     return 0;
 }
 

@@ -23,9 +23,11 @@
 #include "railwear/log.h"
 #include "railwear/progress.h"
 
+#define CMD "diagnose"
+
 enum {
     O_MEASURED = 1, O_OUT, O_JSON, O_NOISE, O_THRESHOLD, O_MAX_FITS, O_MAX_EFFECTS, O_MAX_WHEEL_STEPS, O_ONLY,
-    O_WHEEL, O_RAIL_STEP, O_SET, O_CACHE, O_LIST_EFFECTS, O_THREADS, O_QUIET, O_HELP
+    O_RAIL_STEP, O_LIST_EFFECTS, O_THREADS
 };
 
 static const rw_cli_option options[] = {
@@ -40,14 +42,14 @@ static const rw_cli_option options[] = {
     {"max-wheel-steps", 0, 1, O_MAX_WHEEL_STEPS, "N",
      "cap of the wheel steps run to the last measured mileage\n(default 40)"},
     {"only", 0, 1, O_ONLY, "LIST", "comma list of catalogue names to try"},
-    {"wheel", 0, 1, O_WHEEL, "NAME", "wheel compared (default: campaign.report_wheel)"},
+    {"wheel", 0, 1, RW_CLI_CASE_WHEEL, "NAME", "wheel compared (default: campaign.report_wheel)"},
     {"rail-step", 0, 1, O_RAIL_STEP, "N", "rail step compared (default: the last)"},
-    {"set", 0, 1, O_SET, "KEY=VALUE", "configuration override (repeatable), as for the main job"},
-    {"cache", 0, 1, O_CACHE, "DIR", "keep model runs in DIR by configuration hash and reuse them"},
+    {"set", 0, 1, RW_CLI_CASE_SET, "KEY=VALUE", "configuration override (repeatable), as for the main job"},
+    {"cache", 0, 1, RW_CLI_CASE_CACHE, "DIR", "keep model runs in DIR by configuration hash and reuse them"},
     {"list-effects", 0, 0, O_LIST_EFFECTS, NULL, "print the effect catalogue and exit"},
     {"threads", 'j', 1, O_THREADS, "N", "OpenMP threads of each run"},
-    {"quiet", 'q', 0, O_QUIET, NULL, "no progress messages"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
+    {"quiet", 'q', 0, RW_CLI_CASE_QUIET, NULL, "no progress messages"},
+    {"help", 'h', 0, RW_CLI_CASE_HELP, NULL, "this text"},
 };
 
 static void usage(FILE *fp)
@@ -77,15 +79,6 @@ static void usage(FILE *fp)
     rw_cli_print_options(fp, options, RW_CLI_NOPTS(options));
 }
 
-static int fail(int rc)
-{
-    return rw_cli_fail("diagnose", rc);
-}
-
-static int usage_error(const char *msg, const char *arg)
-{
-    return rw_cli_usage_error("diagnose", msg, arg);
-}
 
 static void list_effects(FILE *fp)
 {
@@ -96,127 +89,124 @@ static void list_effects(FILE *fp)
     }
 }
 
+/* What the command line asks for. */
+typedef struct diagnose_args {
+    rw_cli_case c;
+    rw_diagnose_options o;
+    int json;
+    char out_dir[4096];
+} diagnose_args;
+
+/* A whole-number option: 0, or the usage error's exit status. */
+static int take_count(diagnose_args *a, int id, const char *v)
+{
+    char *end = NULL;
+    errno = 0;
+    long x = v ? strtol(v, &end, 10) : -1;
+    if (!v || end == v || *end || errno || x < 0 || x > 4096)
+        return rw_cli_usage_error(CMD, "a whole number >= 0 is needed, got ", v ? v : "");
+    if (id == O_MAX_EFFECTS && (x < 1 || x > RW_DIAGNOSE_MAX_EFFECTS))
+        return rw_cli_usage_error(CMD, "--max-effects needs 1 to 4, got ", v);
+    if (id == O_MAX_WHEEL_STEPS && (x < 1 || x > 1000))
+        return rw_cli_usage_error(CMD, "--max-wheel-steps needs 1 to 1000, got ", v);
+    switch (id) {
+    case O_MAX_FITS: a->o.max_fits = (int)x; break;
+    case O_MAX_EFFECTS: a->o.max_effects = (int)x; break;
+    case O_MAX_WHEEL_STEPS: a->o.max_wheel_steps = (int)x; break;
+    case O_RAIL_STEP: a->o.rail_step = (int)x; break;
+    default: a->o.threads = (int)x; break;
+    }
+    return 0;
+}
+
+/* One of the command's own arguments (rw_cli_take_fn). */
+static int take_arg(void *ctx, const rw_cli_parser *p, int id)
+{
+    diagnose_args *a = ctx;
+    const char *v = p->value;
+    switch (id) {
+    case O_LIST_EFFECTS:
+        list_effects(stdout);
+        return RW_CLI_DONE;
+    case O_JSON: a->json = 1; return 0;
+    case O_MEASURED:
+        return (a->o.measured_path = v) ? 0 : rw_cli_usage_error(CMD, "--measured needs a file", NULL);
+    case O_OUT:
+        if (!v || !*v)
+            return rw_cli_usage_error(CMD, "--out needs a directory", NULL);
+        snprintf(a->out_dir, sizeof a->out_dir, "%s", v);
+        return 0;
+    case O_NOISE:
+        return rw_cli_take_nonneg(CMD, "--noise needs a number of mm >= 0, got ", v, &a->o.noise);
+    case O_THRESHOLD:
+        return rw_cli_take_nonneg(CMD, "--threshold needs a number >= 0, got ", v, &a->o.threshold);
+    case O_MAX_FITS:
+    case O_MAX_EFFECTS:
+    case O_MAX_WHEEL_STEPS:
+    case O_RAIL_STEP:
+    case O_THREADS: return take_count(a, id, v);
+    case O_ONLY:
+        return (a->o.only = v) ? 0 : rw_cli_usage_error(CMD, "--only needs a comma list of effects", NULL);
+    default: return RW_CLI_NOT_MINE;
+    }
+}
+
+/* The arguments into a: RW_CLI_RUN, or the exit status. */
+static int parse_args(diagnose_args *a, int argc, char **argv)
+{
+    int rc = rw_cli_case_parse(&a->c, options, RW_CLI_NOPTS(options), argc, argv, take_arg, a);
+    if (rc != RW_CLI_RUN)
+        return rc;
+    if (!a->o.measured_path)
+        return rw_cli_usage_error(CMD, "--measured FILE is required", NULL);
+    if (!a->out_dir[0]) {
+        char stem[256];
+        rw_path_stem(stem, sizeof stem, a->c.config);
+        snprintf(a->out_dir, sizeof a->out_dir, "out/diagnose_%s", stem);
+    }
+    a->o.config_path = a->c.config;
+    a->o.cache_dir = a->c.cache_dir;
+    a->o.wheel = a->c.wheel;
+    a->o.out_dir = a->out_dir;
+    a->o.overrides = a->c.ovr;
+    a->o.n_overrides = a->c.n_overrides;
+    return RW_CLI_RUN;
+}
+
+/* The report the run wrote, to stdout. */
+static void print_report(const char *out_dir)
+{
+    char path[4200];
+    snprintf(path, sizeof path, "%s/report.md", out_dir);
+    FILE *fp = fopen(path, "r");
+    if (!fp)
+        return;
+    char buf[4096];
+    size_t n;
+    while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
+        fwrite(buf, 1, n, stdout);
+    fclose(fp);
+}
+
 int rw_cmd_diagnose(int argc, char **argv)
 {
-    static rw_cfg_override ovr[RW_MAX_OVERRIDES];
-    static rw_cli_set_storage storage;
+    static diagnose_args a = {.c = {.cmd = CMD, .usage = usage}, .o = RW_DIAGNOSE_OPTIONS_INIT};
     static rw_diagnose_result res;
-    rw_diagnose_options o = RW_DIAGNOSE_OPTIONS_INIT;
-    int json = 0, quiet = 0;
-    size_t nov = 0;
-    char out_dir[4096] = "";
-    rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
-    for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
-        const char *v = p.value;
-        switch (id) {
-        case O_HELP:
-            usage(stdout);
-            return 0;
-        case O_LIST_EFFECTS:
-            list_effects(stdout);
-            return 0;
-        case O_JSON: json = 1; break;
-        case O_QUIET: quiet = 1; break;
-        case O_MEASURED:
-            if (!(o.measured_path = v))
-                return usage_error("--measured needs a file", NULL);
-            break;
-        case O_OUT:
-            if (!v || !*v)
-                return usage_error("--out needs a directory", NULL);
-            snprintf(out_dir, sizeof out_dir, "%s", v);
-            break;
-        case O_NOISE:
-        case O_THRESHOLD: {
-            char *end = NULL;
-            double x = v ? strtod(v, &end) : NAN;
-            if (!v || end == v || *end || !(x >= 0) || !isfinite(x))
-                return usage_error(id == O_NOISE ? "--noise needs a number of mm >= 0, got "
-                                                 : "--threshold needs a number >= 0, got ",
-                                   v ? v : "");
-            if (id == O_NOISE)
-                o.noise = x;
-            else
-                o.threshold = x;
-            break;
-        }
-        case O_MAX_FITS:
-        case O_MAX_EFFECTS:
-        case O_MAX_WHEEL_STEPS:
-        case O_RAIL_STEP:
-        case O_THREADS: {
-            char *end = NULL;
-            errno = 0;
-            long x = v ? strtol(v, &end, 10) : -1;
-            if (!v || end == v || *end || errno || x < 0 || x > 4096)
-                return usage_error("a whole number >= 0 is needed, got ", v ? v : "");
-            if (id == O_MAX_EFFECTS && (x < 1 || x > RW_DIAGNOSE_MAX_EFFECTS))
-                return usage_error("--max-effects needs 1 to 4, got ", v);
-            if (id == O_MAX_WHEEL_STEPS && (x < 1 || x > 1000))
-                return usage_error("--max-wheel-steps needs 1 to 1000, got ", v);
-            switch (id) {
-            case O_MAX_FITS: o.max_fits = (int)x; break;
-            case O_MAX_EFFECTS: o.max_effects = (int)x; break;
-            case O_MAX_WHEEL_STEPS: o.max_wheel_steps = (int)x; break;
-            case O_RAIL_STEP: o.rail_step = (int)x; break;
-            default: o.threads = (int)x; break;
-            }
-            break;
-        }
-        case O_ONLY:
-            if (!(o.only = v))
-                return usage_error("--only needs a comma list of effects", NULL);
-            break;
-        case O_CACHE:
-            if (!(o.cache_dir = v))
-                return usage_error("--cache needs a directory", NULL);
-            break;
-        case O_WHEEL:
-            if (!(o.wheel = v))
-                return usage_error("--wheel needs a wheel name", NULL);
-            break;
-        default: /* CONFIG, --set, an unknown option */
-            if (rw_cli_case_arg(&p, id, O_SET, "diagnose", &o.config_path, ovr, &nov, storage))
-                return 1;
-        }
-    }
-    if (!o.config_path)
-        return usage_error("no CONFIG given", NULL);
-    if (!o.measured_path)
-        return usage_error("--measured FILE is required", NULL);
-    if (!out_dir[0]) {
-        char stem[256];
-        rw_path_stem(stem, sizeof stem, o.config_path);
-        snprintf(out_dir, sizeof out_dir, "out/diagnose_%s", stem);
-    }
-    o.out_dir = out_dir;
-    o.overrides = ovr;
-    o.n_overrides = nov;
-    if (quiet)
+    int rc = parse_args(&a, argc, argv);
+    if (rc != RW_CLI_RUN)
+        return rc;
+    if (a.c.quiet)
         rw_log_set_level(RW_LOG_ERROR);
 #ifdef _OPENMP
-    if (o.threads > 0)
-        omp_set_num_threads(o.threads);
+    if (a.o.threads > 0)
+        omp_set_num_threads(a.o.threads);
 #endif
-    int rc = rw_diagnose_run(&res, &o);
+    rc = rw_diagnose_run(&res, &a.o);
     if (rc < 0)
-        return fail(rc);
-    if (json) {
-        rc = rw_diagnose_write_json(stdout, &res);
-    } else {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/report.md", out_dir);
-        FILE *fp = fopen(path, "r");
-        if (fp) {
-            char buf[4096];
-            size_t n;
-            while ((n = fread(buf, 1, sizeof buf, fp)) > 0)
-                fwrite(buf, 1, n, stdout);
-            fclose(fp);
-        }
-    }
-    if (rc < 0)
-        return fail(rc);
+        return rw_cli_fail(CMD, rc);
+    if (!a.json)
+        print_report(a.out_dir);
+    else if ((rc = rw_diagnose_write_json(stdout, &res)) < 0)
+        return rw_cli_fail(CMD, rc);
     return 0;
 }

@@ -19,8 +19,10 @@
 
 #define MAX_LIST 256
 
+#define CMD "synth"
+
 enum {
-    O_EFFECT = 1, O_NOISE, O_SEED, O_OUT, O_MILEAGES, O_QUANTITIES, O_WHEEL, O_WORK, O_SET, O_CACHE, O_QUIET, O_HELP
+    O_EFFECT = 1, O_NOISE, O_SEED, O_OUT, O_MILEAGES, O_QUANTITIES, O_WORK
 };
 
 static const rw_cli_option options[] = {
@@ -33,12 +35,12 @@ static const rw_cli_option options[] = {
     {"mileages", 0, 1, O_MILEAGES, "LIST", "comma list of km (default: the model's step mileages)"},
     {"quantities", 0, 1, O_QUANTITIES, "LIST",
      "comma list of columns, e.g. Hb_mm,Qr_mm,max_wear_mm\n(default: every quantity the model defines)"},
-    {"wheel", 0, 1, O_WHEEL, "NAME", "wheel (default: campaign.report_wheel)"},
+    {"wheel", 0, 1, RW_CLI_CASE_WHEEL, "NAME", "wheel (default: campaign.report_wheel)"},
     {"work", 0, 1, O_WORK, "DIR", "directory of the model run (default FILE.run)"},
-    {"set", 0, 1, O_SET, "KEY=VALUE", "configuration override (repeatable)"},
-    {"cache", 0, 1, O_CACHE, "DIR", "keep the model run in DIR by configuration hash (reused)"},
-    {"quiet", 'q', 0, O_QUIET, NULL, "no progress messages"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
+    {"set", 0, 1, RW_CLI_CASE_SET, "KEY=VALUE", "configuration override (repeatable)"},
+    {"cache", 0, 1, RW_CLI_CASE_CACHE, "DIR", "keep the model run in DIR by configuration hash (reused)"},
+    {"quiet", 'q', 0, RW_CLI_CASE_QUIET, NULL, "no progress messages"},
+    {"help", 'h', 0, RW_CLI_CASE_HELP, NULL, "this text"},
 };
 
 static void usage(FILE *fp)
@@ -55,157 +57,154 @@ static void usage(FILE *fp)
     rw_cli_print_options(fp, options, RW_CLI_NOPTS(options));
 }
 
-static int fail(int rc)
+
+/* What the command line asks for. */
+typedef struct synth_args {
+    rw_cli_case c;
+    rw_synth_options o;
+    const char *effect[RW_DIAGNOSE_MAX_EFFECTS], *work;
+    size_t neffect;
+    double km[MAX_LIST];
+    int qs[RW_DQ_COUNT];
+    char work_dir[4200];
+} synth_args;
+
+static int mileages_error(const char *v)
 {
-    return rw_cli_fail("synth", rc);
+    return rw_cli_usage_error(CMD, "--mileages: increasing numbers >= 0 separated by commas, got ", v);
 }
 
-static int usage_error(const char *msg, const char *arg)
+/* --mileages LIST: 0, or the usage error's exit status. */
+static int take_mileages(synth_args *a, const char *v)
 {
-    return rw_cli_usage_error("synth", msg, arg);
+    if (!v)
+        return rw_cli_usage_error(CMD, "--mileages needs a comma list of km", NULL);
+    size_t n = 0;
+    const char *q = v;
+    while (*q) {
+        char *end = NULL;
+        double x = strtod(q, &end);
+        if (end == q || !(x >= 0) || n >= MAX_LIST || (n > 0 && x < a->km[n - 1]))
+            return mileages_error(v);
+        a->km[n++] = x;
+        q = end;
+        if (*q == ',')
+            q++;
+        else if (*q)
+            return mileages_error(v);
+    }
+    a->o.mileages = n > 0 ? a->km : NULL;
+    a->o.n_mileages = n;
+    return 0;
+}
+
+/* --quantities LIST: 0, or the usage error's exit status. */
+static int take_quantities(synth_args *a, const char *v)
+{
+    if (!v)
+        return rw_cli_usage_error(CMD, "--quantities needs a comma list of columns", NULL);
+    size_t n = 0;
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", v);
+    for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
+        int q = rw_diagnose_quantity_of_column(t);
+        if (q < 0 || n >= RW_DQ_COUNT)
+            return rw_cli_usage_error(CMD, "--quantities: unknown column ", t);
+        a->qs[n++] = q;
+    }
+    a->o.quantities = n > 0 ? a->qs : NULL;
+    a->o.n_quantities = n;
+    return 0;
+}
+
+/* One of the command's own arguments (rw_cli_take_fn). */
+static int take_arg(void *ctx, const rw_cli_parser *p, int id)
+{
+    synth_args *a = ctx;
+    const char *v = p->value;
+    switch (id) {
+    case O_EFFECT:
+        if (a->neffect >= RW_DIAGNOSE_MAX_EFFECTS)
+            return rw_cli_usage_error(CMD, "--effect: at most 4 effects", NULL);
+        return (a->effect[a->neffect++] = v) ? 0 : rw_cli_usage_error(CMD, "--effect needs NAME=VALUE", NULL);
+    case O_NOISE:
+        return rw_cli_take_nonneg(CMD, "--noise needs a number of mm >= 0, got ", v, &a->o.noise);
+    case O_SEED: {
+        char *end = NULL;
+        errno = 0;
+        unsigned long long s = v ? strtoull(v, &end, 10) : 0;
+        if (!v || end == v || *end || errno || v[0] == '-')
+            return rw_cli_usage_error(CMD, "--seed needs a whole number >= 0, got ", v ? v : "");
+        a->o.seed = (unsigned long)s;
+        return 0;
+    }
+    case O_OUT:
+        return (a->o.out_path = v) && *v ? 0 : rw_cli_usage_error(CMD, "--out needs a file", NULL);
+    case O_WORK:
+        return (a->work = v) ? 0 : rw_cli_usage_error(CMD, "--work needs a directory", NULL);
+    case O_MILEAGES: return take_mileages(a, v);
+    case O_QUANTITIES: return take_quantities(a, v);
+    default: return RW_CLI_NOT_MINE;
+    }
+}
+
+/* The --effect texts into the set switched on: 0, or the exit status. */
+static int take_effects(synth_args *a)
+{
+    rw_effect_set *set = &a->o.effects;
+    for (size_t k = 0; k < a->neffect; k++) {
+        const rw_effect *e = NULL;
+        double v = 0;
+        int rc = rw_synth_parse_effect(a->effect[k], &e, &v);
+        if (rc < 0)
+            return rw_cli_fail(CMD, rc);
+        if (!e && a->neffect > 1)
+            return rw_cli_usage_error(CMD, "--effect none cannot be combined with other effects", NULL);
+        for (size_t j = 0; e && j < set->n; j++)
+            if (set->e[j] == e)
+                return rw_cli_usage_error(CMD, "--effect given twice for ", e->name);
+        if (e) {
+            set->e[set->n] = e;
+            set->value[set->n++] = v;
+        }
+    }
+    if (a->neffect == 0)
+        return rw_cli_usage_error(CMD, "--effect NAME=VALUE is required (\"none\": the case as it is)", NULL);
+    return 0;
+}
+
+/* The arguments into a: RW_CLI_RUN, or the exit status. */
+static int parse_args(synth_args *a, int argc, char **argv)
+{
+    int rc = rw_cli_case_parse(&a->c, options, RW_CLI_NOPTS(options), argc, argv, take_arg, a);
+    if (rc != RW_CLI_RUN)
+        return rc;
+    if (!a->o.out_path)
+        return rw_cli_usage_error(CMD, "--out FILE is required", NULL);
+    if ((rc = take_effects(a)))
+        return rc;
+    snprintf(a->work_dir, sizeof a->work_dir, "%s.run", a->o.out_path);
+    a->o.config_path = a->c.config;
+    a->o.cache_dir = a->c.cache_dir;
+    a->o.wheel = a->c.wheel;
+    a->o.work_dir = a->work ? a->work : a->work_dir;
+    a->o.overrides = a->c.ovr;
+    a->o.n_overrides = a->c.n_overrides;
+    return RW_CLI_RUN;
 }
 
 int rw_cmd_synth(int argc, char **argv)
 {
-    static rw_cfg_override ovr[RW_MAX_OVERRIDES];
-    static rw_cli_set_storage storage;
-    static double km[MAX_LIST];
-    static int qs[RW_DQ_COUNT];
-    rw_synth_options o;
-    memset(&o, 0, sizeof o);
-    o.seed = 1;
-    const char *effect[RW_DIAGNOSE_MAX_EFFECTS], *work = NULL;
-    size_t neffect = 0;
-    size_t nov = 0;
-    int quiet = 0, have_km = 0, have_q = 0;
-    rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
-    for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
-        const char *v = p.value;
-        switch (id) {
-        case O_HELP:
-            usage(stdout);
-            return 0;
-        case O_QUIET: quiet = 1; break;
-        case O_EFFECT:
-            if (neffect >= RW_DIAGNOSE_MAX_EFFECTS)
-                return usage_error("--effect: at most 4 effects", NULL);
-            if (!(effect[neffect++] = v))
-                return usage_error("--effect needs NAME=VALUE", NULL);
-            break;
-        case O_NOISE: {
-            char *end = NULL;
-            o.noise = v ? strtod(v, &end) : NAN;
-            if (!v || end == v || *end || !(o.noise >= 0) || !isfinite(o.noise))
-                return usage_error("--noise needs a number of mm >= 0, got ", v ? v : "");
-            break;
-        }
-        case O_SEED: {
-            char *end = NULL;
-            errno = 0;
-            unsigned long long s = v ? strtoull(v, &end, 10) : 0;
-            if (!v || end == v || *end || errno || v[0] == '-')
-                return usage_error("--seed needs a whole number >= 0, got ", v ? v : "");
-            o.seed = (unsigned long)s;
-            break;
-        }
-        case O_OUT:
-            if (!(o.out_path = v) || !*o.out_path)
-                return usage_error("--out needs a file", NULL);
-            break;
-        case O_WORK:
-            if (!(work = v))
-                return usage_error("--work needs a directory", NULL);
-            break;
-        case O_CACHE:
-            if (!(o.cache_dir = v))
-                return usage_error("--cache needs a directory", NULL);
-            break;
-        case O_WHEEL:
-            if (!(o.wheel = v))
-                return usage_error("--wheel needs a wheel name", NULL);
-            break;
-        case O_MILEAGES: {
-            if (!v)
-                return usage_error("--mileages needs a comma list of km", NULL);
-            size_t n = 0;
-            const char *q = v;
-            while (*q) {
-                char *end = NULL;
-                double x = strtod(q, &end);
-                if (end == q || !(x >= 0) || n >= MAX_LIST || (n > 0 && x < km[n - 1]))
-                    return usage_error("--mileages: increasing numbers >= 0 separated by commas, got ", v);
-                km[n++] = x;
-                q = end;
-                if (*q == ',')
-                    q++;
-                else if (*q)
-                    return usage_error("--mileages: increasing numbers >= 0 separated by commas, got ", v);
-            }
-            o.mileages = km;
-            o.n_mileages = n;
-            have_km = n > 0;
-            break;
-        }
-        case O_QUANTITIES: {
-            if (!v)
-                return usage_error("--quantities needs a comma list of columns", NULL);
-            size_t n = 0;
-            char buf[1024];
-            snprintf(buf, sizeof buf, "%s", v);
-            for (char *t = strtok(buf, ","); t; t = strtok(NULL, ",")) {
-                int q = rw_diagnose_quantity_of_column(t);
-                if (q < 0 || n >= RW_DQ_COUNT)
-                    return usage_error("--quantities: unknown column ", t);
-                qs[n++] = q;
-            }
-            o.quantities = qs;
-            o.n_quantities = n;
-            have_q = n > 0;
-            break;
-        }
-        default: /* CONFIG, --set, an unknown option */
-            if (rw_cli_case_arg(&p, id, O_SET, "synth", &o.config_path, ovr, &nov, storage))
-                return 1;
-        }
-    }
-    if (!o.config_path)
-        return usage_error("no CONFIG given", NULL);
-    if (!o.out_path)
-        return usage_error("--out FILE is required", NULL);
-    if (!have_km)
-        o.mileages = NULL;
-    if (!have_q)
-        o.quantities = NULL;
-    int rc = 0;
-    for (size_t k = 0; k < neffect; k++) {
-        const rw_effect *e = NULL;
-        double v = 0;
-        if ((rc = rw_synth_parse_effect(effect[k], &e, &v)) < 0)
-            return fail(rc);
-        if (!e && neffect > 1)
-            return usage_error("--effect none cannot be combined with other effects", NULL);
-        for (size_t j = 0; e && j < o.effects.n; j++)
-            if (o.effects.e[j] == e)
-                return usage_error("--effect given twice for ", e->name);
-        if (e) {
-            o.effects.e[o.effects.n] = e;
-            o.effects.value[o.effects.n++] = v;
-        }
-    }
-    if (neffect == 0)
-        return usage_error("--effect NAME=VALUE is required (\"none\": the case as it is)", NULL);
-    char wd[4200];
-    snprintf(wd, sizeof wd, "%s.run", o.out_path);
-    o.work_dir = work ? work : wd;
-    o.overrides = ovr;
-    o.n_overrides = nov;
-    if (quiet)
+    static synth_args a = {.c = {.cmd = CMD, .usage = usage}, .o = {.seed = 1}};
+    int rc = parse_args(&a, argc, argv);
+    if (rc != RW_CLI_RUN)
+        return rc;
+    if (a.c.quiet)
         rw_log_set_level(RW_LOG_ERROR);
-    rc = rw_synth_run(&o);
+    rc = rw_synth_run(&a.o);
     if (rc < 0)
-        return fail(rc);
-    if (!quiet)
-        rw_log_info("synth: %s written", o.out_path);
+        return rw_cli_fail(CMD, rc);
+    if (!a.c.quiet)
+        rw_log_info("synth: %s written", a.o.out_path);
     return 0;
 }
