@@ -93,6 +93,30 @@ static void test_atomic_abort_leaves_nothing(void **state)
     rw_test_rmtree(dir);
 }
 
+/* rw_atomic_finish: a failed writer's status aborts (the old file stays, the status
+ * comes back), a good one commits. */
+static void test_atomic_finish(void **state)
+{
+    (void)state;
+    char dir[256], path[512];
+    assert_int_equal(rw_test_mkdtemp(dir, sizeof dir), 0);
+    snprintf(path, sizeof path, "%s/a.json", dir);
+    assert_int_equal(rw_atomic_write(path, "old\n", 4), 0);
+    rw_atomic_file f;
+    assert_int_equal(rw_atomic_open(&f, path), 0);
+    fprintf(f.fp, "broken");
+    assert_int_equal(rw_atomic_finish(&f, RW_EINTERNAL), RW_EINTERNAL);
+    assert_string_equal(slurp(path), "old\n");
+    assert_int_equal(rw_test_count_entries(dir), 1);
+    assert_int_equal(rw_atomic_open(&f, path), 0);
+    fprintf(f.fp, "{}\n");
+    assert_int_equal(rw_atomic_finish(&f, 0), 0);
+    assert_string_equal(slurp(path), "{}\n");
+    assert_int_equal(rw_test_count_entries(dir), 1);
+    rw_registry_clear();
+    rw_test_rmtree(dir);
+}
+
 static void test_atomic_open_missing_dir(void **state)
 {
     (void)state;
@@ -166,6 +190,7 @@ int main(void)
         cmocka_unit_test(test_mkdir_p),
         cmocka_unit_test(test_atomic_commit_renames),
         cmocka_unit_test(test_atomic_abort_leaves_nothing),
+        cmocka_unit_test(test_atomic_finish),
         cmocka_unit_test(test_atomic_open_missing_dir),
         cmocka_unit_test(test_registry_and_manifest),
         cmocka_unit_test(test_paths),

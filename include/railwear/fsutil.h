@@ -37,6 +37,9 @@ int rw_atomic_commit(rw_atomic_file *f);
 /* Close and remove the temporary; the final name is untouched.  Safe to call
  * after commit or on a zeroed struct (no-op). */
 void rw_atomic_abort(rw_atomic_file *f);
+/* The end of a file written through f: commit it when rc, the status of writing
+ * it, is >= 0, else abort it and return rc. */
+int rw_atomic_finish(rw_atomic_file *f, int rc);
 
 /* Write a whole buffer atomically. */
 int rw_atomic_write(const char *path, const void *data, size_t n);

@@ -374,11 +374,7 @@ static int write_maps(const char *dir, const rw_fastsim_ws *ws)
                 rc = rw_csv_write_row(af.fp, row, n);
             }
         }
-        if (rc < 0) {
-            rw_atomic_abort(&af);
-            return rc;
-        }
-        RW_CHECK(rw_atomic_commit(&af));
+        RW_CHECK(rw_atomic_finish(&af, rc));
     }
     return 0;
 }

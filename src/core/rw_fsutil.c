@@ -216,6 +216,15 @@ void rw_atomic_abort(rw_atomic_file *f)
     }
 }
 
+int rw_atomic_finish(rw_atomic_file *f, int rc)
+{
+    if (rc < 0) {
+        rw_atomic_abort(f);
+        return rc;
+    }
+    return rw_atomic_commit(f);
+}
+
 int rw_atomic_write(const char *path, const void *data, size_t n)
 {
     rw_atomic_file f;
@@ -282,12 +291,7 @@ int rw_run_manifest_write(const char *dir, const rw_run_info *info)
     }
     rw_json_end_array(&j);
     rw_json_end_object(&j);
-    int rc = rw_json_finish(&j);
-    if (rc < 0) {
-        rw_atomic_abort(&f);
-        return rc;
-    }
-    return rw_atomic_commit(&f);
+    return rw_atomic_finish(&f, rw_json_finish(&j));
 }
 
 char *rw_read_stream(FILE *fp, size_t limit, size_t *len)

@@ -1595,21 +1595,11 @@ static int write_outputs(const rw_diagnose_result *out, const rw_diagnose_option
     snprintf(path, sizeof path, "%s/report.md", opt->out_dir);
     memset(&f, 0, sizeof f);
     RW_CHECK(rw_atomic_open(&f, path));
-    int rc = rw_diagnose_write_report(f.fp, out, m);
-    if (rc < 0) {
-        rw_atomic_abort(&f);
-        return rc;
-    }
-    RW_CHECK(rw_atomic_commit(&f));
+    RW_CHECK(rw_atomic_finish(&f, rw_diagnose_write_report(f.fp, out, m)));
     snprintf(path, sizeof path, "%s/diagnose.json", opt->out_dir);
     memset(&f, 0, sizeof f);
     RW_CHECK(rw_atomic_open(&f, path));
-    rc = rw_diagnose_write_json(f.fp, out);
-    if (rc < 0) {
-        rw_atomic_abort(&f);
-        return rc;
-    }
-    return rw_atomic_commit(&f);
+    return rw_atomic_finish(&f, rw_diagnose_write_json(f.fp, out));
 }
 
 /* The search over the case c, with the model spec of the options. */

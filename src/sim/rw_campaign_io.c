@@ -73,6 +73,17 @@ int rw_campaign_io_write_initial(rw_campaign *cp)
     return 0;
 }
 
+/* The rest of a CSV header line: a column per wheel named by the wheel, then tail. */
+static void wheel_columns(FILE *o, int nwheels, const char *tail)
+{
+    char nm[32];
+    for (int w = 0; w < nwheels; w++) {
+        rw_vehicle_wheel_name(nm, sizeof nm, w);
+        fprintf(o, ",%s", nm);
+    }
+    fputs(tail, o);
+}
+
 static int write_wear_csv(rw_campaign *cp, const char *rel)
 {
     rw_atomic_file f;
@@ -110,12 +121,7 @@ static int write_hist_csv(rw_campaign *cp, const char *rel)
     fprintf(f.fp, "# share of the travelled distance with a loaded contact point in each 0.5 mm band of the\n"
                   "# wheel lateral coordinate (sum over contact points; a two-point contact counts twice)\n");
     fprintf(f.fp, "y_wheel_mm");
-    char nm[32];
-    for (int w = 0; w < cp->nwheels; w++) {
-        rw_vehicle_wheel_name(nm, sizeof nm, w);
-        fprintf(f.fp, ",%s", nm);
-    }
-    fprintf(f.fp, "\n");
+    wheel_columns(f.fp, cp->nwheels, "\n");
     for (size_t b = 0; b < RW_HIST_N; b++) {
         fprintf(f.fp, "%.2f", (RW_HIST_Y0 + ((double)b + 0.5) * RW_HIST_DY) * 1e3);
         for (int w = 0; w < cp->nwheels; w++)
@@ -239,12 +245,7 @@ static int write_rcf_indices(rw_campaign *cp, const char *rel, const rw_rcf_dist
                "# Histogram bins are (lo, hi]; the first FI_surf bin and the last of each are open.\n",
             dm->subsurface_limit > 0 ? dm->subsurface_limit : RW_SHAKEDOWN_SUBSURFACE_LIMIT);
     fprintf(o, "quantity,bin,lo,hi");
-    char nm[32];
-    for (int w = 0; w < nw; w++) {
-        rw_vehicle_wheel_name(nm, sizeof nm, w);
-        fprintf(o, ",%s", nm);
-    }
-    fprintf(o, ",rail_left,rail_right\n");
+    wheel_columns(o, nw, ",rail_left,rail_right\n");
 
     fprintf(o, "distance_km,,,");
     for (int k = 0; k < ncol; k++)
@@ -307,12 +308,7 @@ static int write_shakedown_map(rw_campaign *cp, const char *rel, const rw_rcf_di
             RW_RCF_MU_STEP, RW_RCF_LOAD_STEP, (RW_RCF_MU_NBINS - 1) * RW_RCF_MU_STEP,
             (RW_RCF_LOAD_NBINS - 1) * RW_RCF_LOAD_STEP);
     fprintf(o, "mu_eff_lo,p0_k_lo");
-    char nm[32];
-    for (int w = 0; w < nw; w++) {
-        rw_vehicle_wheel_name(nm, sizeof nm, w);
-        fprintf(o, ",%s", nm);
-    }
-    fprintf(o, ",rail_left,rail_right\n");
+    wheel_columns(o, nw, ",rail_left,rail_right\n");
     for (int im = 0; im < RW_RCF_MU_NBINS; im++)
         for (int il = 0; il < RW_RCF_LOAD_NBINS; il++) {
             size_t c = (size_t)im * RW_RCF_LOAD_NBINS + (size_t)il;

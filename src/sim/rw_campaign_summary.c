@@ -160,10 +160,6 @@ int rw_campaign_summary_write(rw_campaign *cp, const rw_campaign_results *res)
         rw_json_end_object(&j);
     }
     rw_json_end_object(&j);
-    int rc = rw_json_finish(&j);
-    if (rc < 0) {
-        rw_atomic_abort(&f);
-        return rc;
-    }
-    return rw_campaign_io_commit(&f);
+    /* rw_json_finish has checked the stream for write errors */
+    return rw_atomic_finish(&f, rw_json_finish(&j));
 }
