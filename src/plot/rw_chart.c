@@ -349,12 +349,12 @@ static int undo_item(rw_chart_axes *ax)
     return RW_ERROR(RW_ENOMEM, "chart data copy");
 }
 
-int rw_chart_line(rw_chart_axes *ax, int n, const double *x, const double *y, const rw_chart_style *st)
+/* A new item of n points (x, y), copied. */
+static int xy_item(rw_chart_axes *ax, item **out, int kind, int n, const double *x, const double *y,
+                   const rw_chart_style *st)
 {
-    if (n < 0 || (n > 0 && (!x || !y)))
-        return RW_ERROR(RW_EINPUT, "line series with %d points and NULL data", n);
     item *it;
-    RW_CHECK(new_item(ax, &it, IT_LINE, st));
+    RW_CHECK(new_item(ax, &it, kind, st));
     it->n = n;
     if (n > 0) {
         it->x = dup_d(n, x);
@@ -362,7 +362,16 @@ int rw_chart_line(rw_chart_axes *ax, int n, const double *x, const double *y, co
         if (!it->x || !it->y)
             return undo_item(ax);
     }
+    *out = it;
     return 0;
+}
+
+int rw_chart_line(rw_chart_axes *ax, int n, const double *x, const double *y, const rw_chart_style *st)
+{
+    if (n < 0 || (n > 0 && (!x || !y)))
+        return RW_ERROR(RW_EINPUT, "line series with %d points and NULL data", n);
+    item *it;
+    return xy_item(ax, &it, IT_LINE, n, x, y, st);
 }
 
 int rw_chart_errorbar(rw_chart_axes *ax, int n, const double *x, const double *y, const double *lo,
@@ -371,14 +380,11 @@ int rw_chart_errorbar(rw_chart_axes *ax, int n, const double *x, const double *y
     if (n < 0 || (n > 0 && (!x || !y)))
         return RW_ERROR(RW_EINPUT, "error-bar series with %d points and NULL data", n);
     item *it;
-    RW_CHECK(new_item(ax, &it, IT_ERRBAR, st));
-    it->n = n;
+    RW_CHECK(xy_item(ax, &it, IT_ERRBAR, n, x, y, st));
     if (n > 0) {
-        it->x = dup_d(n, x);
-        it->y = dup_d(n, y);
         it->lo = dup_d(n, lo);
         it->hi = dup_d(n, hi);
-        if (!it->x || !it->y || (lo && !it->lo) || (hi && !it->hi))
+        if ((lo && !it->lo) || (hi && !it->hi))
             return undo_item(ax);
     }
     return 0;
@@ -397,13 +403,7 @@ int rw_chart_rect(rw_chart_axes *ax, double x0, double y0, double x1, double y1,
 {
     double xs[5] = {x0, x1, x1, x0, x0}, ys[5] = {y0, y0, y1, y1, y0};
     item *it;
-    RW_CHECK(new_item(ax, &it, IT_RECT, st));
-    it->n = 5;
-    it->x = dup_d(5, xs);
-    it->y = dup_d(5, ys);
-    if (!it->x || !it->y)
-        return undo_item(ax);
-    return 0;
+    return xy_item(ax, &it, IT_RECT, 5, xs, ys, st);
 }
 
 int rw_chart_bars(rw_chart_axes *ax, int n, const double *edges, const double *h, rw_color fill,

@@ -82,6 +82,20 @@ static int mileage_key(rw_chart_axes *ax, int legend, double mlo, double mhi, ms
     return rw_chart_colorbar(ax, RW_CMAP_VIRIDIS_LINES, mlo * ms.f, mhi * ms.f, ms.label);
 }
 
+/* Points without a line, hollow squares in the second colour: what was measured, or
+ * did not happen, beside the model's curve in the first. */
+static rw_chart_style hollow_squares(double size, const char *label)
+{
+    rw_chart_style st = RW_CHART_STYLE_INIT;
+    st.color = rw_chart_palette(1);
+    st.line_width = 0;
+    st.marker = RW_MARKER_SQUARE;
+    st.marker_size = size;
+    st.marker_hollow = 1;
+    st.label = label;
+    return st;
+}
+
 /* Free the chart of a figure; on failure prefix the error with the figure and file. */
 static int close_chart(rw_chart *ch, int rc, const char *what, const char *png_path)
 {
@@ -405,13 +419,7 @@ int rw_figure_refdims(const char *png_path, const rw_fig_refdims_data *d)
         if (q->n_meas > 0) {
             for (int i = 0; i < q->n_meas; i++)
                 buf[i] = q->meas_mileage_km[i] * ms.f;
-            rw_chart_style st = RW_CHART_STYLE_INIT;
-            st.color = rw_chart_palette(1);
-            st.line_width = 0;
-            st.marker = RW_MARKER_SQUARE;
-            st.marker_size = 12;
-            st.marker_hollow = 1;
-            st.label = "measured";
+            rw_chart_style st = hollow_squares(12, "measured");
             RW_TRY(rw_chart_errorbar(ax, q->n_meas, buf, q->meas_value, q->meas_err, q->meas_err, &st));
         }
         int first_limit = 1;
@@ -432,10 +440,7 @@ int rw_figure_refdims(const char *png_path, const rw_fig_refdims_data *d)
     RW_TRY(rw_chart_save(ch, png_path));
 cleanup:
     free(buf);
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("reference dimensions figure %s: ", png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, "reference dimensions", png_path);
 }
 
 /* Lateral range of the contact figure: given, or that of the contacts and the profile. */
@@ -580,10 +585,7 @@ int rw_figure_contact_distribution(const char *png_path, const rw_fig_contact_di
 cleanup:
     free(edges);
     free(h);
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("contact distribution figure %s: ", png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, "contact distribution", png_path);
 }
 
 int rw_figure_wear_surface(const char *png_path, const rw_fig_wear_surface_data *d)
@@ -633,10 +635,7 @@ int rw_figure_wear_surface(const char *png_path, const rw_fig_wear_surface_data 
 cleanup:
     free(m);
     free(z);
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("wear surface figure %s: ", png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, "wear surface", png_path);
 }
 
 static int ellipse_outline(rw_chart_axes *ax, double a_mm, double b_mm)
@@ -783,10 +782,7 @@ cleanup:
     free(cx);
     free(cp);
     free(cq);
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("contact maps figure %s: ", png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, "contact maps", png_path);
 }
 
 /* ---- (9) measured track irregularities ------------------------------------------------ */
@@ -936,13 +932,7 @@ static int bif_branches(rw_chart_axes *ax, const rw_fig_bifurcation_data *d, dou
         nd++;
     }
     if (nd > 0) {
-        rw_chart_style st = RW_CHART_STYLE_INIT;
-        st.color = rw_chart_palette(1);
-        st.line_width = 0;
-        st.marker = RW_MARKER_SQUARE;
-        st.marker_hollow = 1;
-        st.marker_size = 11;
-        st.label = "no cycle (decayed)";
+        rw_chart_style st = hollow_squares(11, "no cycle (decayed)");
         RW_CHECK(rw_chart_line(ax, nd, xs + n, ys + n, &st));
     }
     return 0;
@@ -1017,8 +1007,5 @@ int rw_figure_bifurcation(const char *png_path, const rw_fig_bifurcation_data *d
 cleanup:
     free(xs);
     free(ys);
-    rw_chart_free(ch);
-    if (rc < 0)
-        rw_error_prefix("bifurcation figure %s: ", png_path ? png_path : "(null)");
-    return rc;
+    return close_chart(ch, rc, "bifurcation", png_path);
 }
