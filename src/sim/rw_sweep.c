@@ -242,6 +242,27 @@ static int alloc_tasks(rw_sweep *s, size_t n)
     return 0;
 }
 
+/* Whether the key k of pair p of a mapping stands already in a pair before it. */
+static int key_before(const sw_ctx *c, const yaml_node_pair_t *start, const yaml_node_pair_t *p,
+                      const yaml_node_t *k)
+{
+    for (const yaml_node_pair_t *q = start; q < p; q++)
+        if (strcmp(scalar(yaml_document_get_node(c->doc, q->key)), scalar(k)) == 0)
+            return 1;
+    return 0;
+}
+
+/* The text of the value node v into b (b->s for the caller to free) and where it
+ * stands into vloc (SW_WHERE_MAX). */
+static int value_text(const sw_ctx *c, const yaml_node_t *v, sbuf *b, char *vloc)
+{
+    int rc = node_text(c, v, b, 0);
+    if (rc == 0 && b->oom)
+        rc = RW_ERROR(RW_ENOMEM, "out of memory");
+    where(c, v, vloc, SW_WHERE_MAX);
+    return rc;
+}
+
 /* grid: {key: [values...], ...} -> Cartesian product, last key fastest. */
 static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
 {
@@ -259,12 +280,9 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
         const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
         RW_CHECK(check_key(c, k));
-        for (size_t j = 0; j < i; j++) {
-            const yaml_node_t *k2 = yaml_document_get_node(c->doc, g->data.mapping.pairs.start[j].key);
-            if (strcmp(scalar(k), scalar(k2)) == 0) {
-                where(c, k, loc, sizeof loc);
-                return RW_ERROR(RW_EINPUT, "%s: grid: key '%s' is given twice", loc, scalar(k));
-            }
+        if (key_before(c, g->data.mapping.pairs.start, p, k)) {
+            where(c, k, loc, sizeof loc);
+            return RW_ERROR(RW_EINPUT, "%s: grid: key '%s' is given twice", loc, scalar(k));
         }
         where(c, v, loc, sizeof loc);
         if (v->type != YAML_SEQUENCE_NODE)
@@ -293,11 +311,8 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         for (size_t j = 0; j < nv; j++) {
             const yaml_node_t *item = yaml_document_get_node(c->doc, v->data.sequence.items.start[j]);
             sbuf b = {0};
-            int rc = node_text(c, item, &b, 0);
-            if (rc == 0 && b.oom)
-                rc = RW_ERROR(RW_ENOMEM, "out of memory");
             char vloc[SW_WHERE_MAX];
-            where(c, item, vloc, sizeof vloc);
+            int rc = value_text(c, item, &b, vloc);
             for (size_t t = 0; rc == 0 && t < total; t++)
                 if ((t / stride) % nv == j)
                     rc = task_add(s, &s->tasks[t], scalar(k), b.s ? b.s : "", vloc);
@@ -334,17 +349,13 @@ static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
             const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
             const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
             RW_CHECK(check_key(c, k));
-            for (yaml_node_pair_t *q = m->data.mapping.pairs.start; q < p; q++)
-                if (strcmp(scalar(yaml_document_get_node(c->doc, q->key)), scalar(k)) == 0) {
-                    where(c, k, loc, sizeof loc);
-                    return RW_ERROR(RW_EINPUT, "%s: tasks[%zu]: key '%s' is given twice", loc, t, scalar(k));
-                }
+            if (key_before(c, m->data.mapping.pairs.start, p, k)) {
+                where(c, k, loc, sizeof loc);
+                return RW_ERROR(RW_EINPUT, "%s: tasks[%zu]: key '%s' is given twice", loc, t, scalar(k));
+            }
             sbuf b = {0};
-            int rc = node_text(c, v, &b, 0);
-            if (rc == 0 && b.oom)
-                rc = RW_ERROR(RW_ENOMEM, "out of memory");
             char vloc[SW_WHERE_MAX];
-            where(c, v, vloc, sizeof vloc);
+            int rc = value_text(c, v, &b, vloc);
             if (rc == 0)
                 rc = task_add(s, &s->tasks[t], scalar(k), b.s ? b.s : "", vloc);
             free(b.s);
@@ -703,10 +714,7 @@ int rw_sweep_write_task_json(const char *dir, const rw_sweep *s, size_t index, c
     rw_json_end_array(&j);
     rw_json_end_object(&j);
     int rc = rw_json_finish(&j);
-    if (rc < 0) {
-        rw_atomic_abort(&f);
+    if (rc < 0)
         rw_error_prefix("%s: ", path);
-        return rc;
-    }
-    return rw_atomic_commit(&f);
+    return rw_atomic_finish(&f, rc);
 }
