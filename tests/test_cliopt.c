@@ -165,6 +165,20 @@ static void test_numbers(void **state)
     assert_int_equal(rw_cli_parse_double("y", "nan", &v), RW_EUSAGE);
 }
 
+/* rw_cli_next_strict: an option whose value is missing at the end is unknown (its
+ * text kept), everything else as rw_cli_next gives it. */
+static void test_next_strict(void **state)
+{
+    (void)state;
+    char *argv[] = {(char *)"cmd", (char *)"-q", (char *)"--out", NULL};
+    rw_cli_parser p;
+    rw_cli_begin(&p, table, RW_CLI_NOPTS(table), 3, argv);
+    assert_int_equal(rw_cli_next_strict(&p), O_QUIET);
+    assert_int_equal(rw_cli_next_strict(&p), RW_CLI_UNKNOWN);
+    assert_string_equal(p.text, "--out");
+    assert_int_equal(rw_cli_next_strict(&p), RW_CLI_END);
+}
+
 /* The case commands' parser: the common options land in rw_cli_case, the
  * command's own ones in its handler, a second CONFIG or a missing one is a usage
  * error (exit status 1), a listing handled by the command ends with status 0. */
@@ -237,6 +251,7 @@ int main(void)
         cmocka_unit_test(test_help_list),
         cmocka_unit_test(test_numbers),
         cmocka_unit_test(test_case_commands),
+        cmocka_unit_test(test_next_strict),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -63,6 +63,9 @@ void rw_cli_begin(rw_cli_parser *p, const rw_cli_option *opts, size_t nopts, int
  * parser at a time (getopt_long keeps its state in globals). */
 int rw_cli_next(rw_cli_parser *p);
 
+/* rw_cli_next, an option whose value is missing at the end as RW_CLI_UNKNOWN. */
+int rw_cli_next_strict(rw_cli_parser *p);
+
 /* The argument after the last one as it stands (a second value of an option, as in
  * --generate NAME OUT), or NULL at the end. */
 const char *rw_cli_take(rw_cli_parser *p);

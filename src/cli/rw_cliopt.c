@@ -104,6 +104,12 @@ int rw_cli_next(rw_cli_parser *p)
     }
 }
 
+int rw_cli_next_strict(rw_cli_parser *p)
+{
+    int id = rw_cli_next(p);
+    return p->missing ? RW_CLI_UNKNOWN : id;
+}
+
 const char *rw_cli_take(rw_cli_parser *p)
 {
     if (p->rest > 0)

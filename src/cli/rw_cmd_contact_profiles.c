@@ -99,11 +99,9 @@ static int parse_opts(popts *o, int argc, char **argv, int *help)
     const char *extra = NULL;
     rw_cli_parser p;
     rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
-    for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
+    for (int id; (id = rw_cli_next_strict(&p)) != RW_CLI_END;) {
         const char *arg = p.value;
         double v = 0;
-        if (p.missing)
-            id = RW_CLI_UNKNOWN;
         switch (id) {
         case O_WHEEL: o->wheel = arg; break;
         case O_RAIL: o->rail = arg; break;

@@ -55,10 +55,8 @@ static int parse(int argc, char **argv, irr_opts *io, int *help)
     int nfiles = 0;
     rw_cli_parser p;
     rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
-    for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
+    for (int id; (id = rw_cli_next_strict(&p)) != RW_CLI_END;) {
         double v = 0;
-        if (p.missing)
-            id = RW_CLI_UNKNOWN;
         switch (id) {
         case O_HELP: *help = 1; return 0;
         case O_PLOT: io->plot = p.value; break;

@@ -68,10 +68,8 @@ static int parse_opts(lopts *o, int argc, char **argv, int *help)
     const char *extra = NULL;
     rw_cli_parser p;
     rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
-    for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
+    for (int id; (id = rw_cli_next_strict(&p)) != RW_CLI_END;) {
         double v = 0;
-        if (p.missing)
-            id = RW_CLI_UNKNOWN;
         switch (id) {
         case O_JSON: o->json = 1; break;
         case O_SAMPLES: o->samples = p.value; break;

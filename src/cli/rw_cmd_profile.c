@@ -182,12 +182,10 @@ static int parse_args(profile_args *a, int argc, char **argv)
 {
     rw_cli_parser cl;
     rw_cli_begin(&cl, options, RW_CLI_NOPTS(options), argc, argv);
-    for (int id; (id = rw_cli_next(&cl)) != RW_CLI_END;) {
+    for (int id; (id = rw_cli_next_strict(&cl)) != RW_CLI_END;) {
         const char *v = cl.value;
         if (id == O_GENERATE && v && !(a->gen_out = rw_cli_take(&cl)))
             id = RW_CLI_UNKNOWN; /* NAME without OUT */
-        if (cl.missing)
-            id = RW_CLI_UNKNOWN;
         int rc = take_option(a, id, v, &cl);
         if (rc != GO_ON)
             return rc;
