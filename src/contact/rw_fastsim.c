@@ -459,6 +459,17 @@ static int check_input(const rw_fastsim_input *in)
     return 0;
 }
 
+#ifdef RW_FASTSIM_SSE2
+/* The sum of the four lanes of a pair of accumulators: a[0] + a[1] lane by lane,
+ * then the two lanes. */
+static double sum_lanes(const __m128d a[2])
+{
+    double t[2];
+    _mm_storeu_pd(t, _mm_add_pd(a[0], a[1]));
+    return t[0] + t[1];
+}
+#endif
+
 /* Sums per strip (contiguous): pn = pscale shape, forces, moment about the origin, wear
  * integrand and traction maxima, slip fraction. */
 static void reduce_strips(rw_fastsim_ws *ws, const double *shape, double pscale, rw_fastsim_result *out)
@@ -501,21 +512,12 @@ static void reduce_strips(rw_fastsim_ws *ws, const double *shape, double pscale,
                     iv[h] = _mm_add_pd(iv[h], four);
                 }
             }
+            spx = sum_lanes(aspx);
+            spy = sum_lanes(aspy);
+            sipy = sum_lanes(asipy);
+            wear = sum_lanes(awear);
             double t[2];
-            __m128d v = _mm_add_pd(aspx[0], aspx[1]);
-            _mm_storeu_pd(t, v);
-            spx = t[0] + t[1];
-            v = _mm_add_pd(aspy[0], aspy[1]);
-            _mm_storeu_pd(t, v);
-            spy = t[0] + t[1];
-            v = _mm_add_pd(asipy[0], asipy[1]);
-            _mm_storeu_pd(t, v);
-            sipy = t[0] + t[1];
-            v = _mm_add_pd(awear[0], awear[1]);
-            _mm_storeu_pd(t, v);
-            wear = t[0] + t[1];
-            v = _mm_max_pd(apt2[0], apt2[1]);
-            _mm_storeu_pd(t, v);
+            _mm_storeu_pd(t, _mm_max_pd(apt2[0], apt2[1]));
             pt2 = t[0] > t[1] ? t[0] : t[1];
         }
 #endif
