@@ -51,4 +51,14 @@ typedef struct rw_contact_sink {
     void *ctx;
 } rw_contact_sink;
 
+/* The sink of a wrapper that passes every state on: push(ctx, state), with the next
+ * sink (NULL: none) kept in *keep for push to hand the state to. */
+static inline rw_contact_sink rw_contact_sink_chain(rw_contact_sink *keep, const rw_contact_sink *next,
+                                                    int (*push)(void *ctx, const rw_contact_state *state),
+                                                    void *ctx)
+{
+    *keep = next ? *next : (rw_contact_sink){0};
+    return (rw_contact_sink){push, ctx};
+}
+
 #endif

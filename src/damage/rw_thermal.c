@@ -782,10 +782,5 @@ int rw_thermal_flush(rw_thermal *th)
 
 rw_contact_sink rw_thermal_sink(rw_thermal *th, const rw_contact_sink *next)
 {
-    if (next)
-        th->next = *next;
-    else
-        memset(&th->next, 0, sizeof th->next);
-    rw_contact_sink s = {rw_thermal_push, th};
-    return s;
+    return rw_contact_sink_chain(&th->next, next, rw_thermal_push, th);
 }

@@ -306,12 +306,7 @@ void rw_safety_free(rw_safety *s)
 
 rw_contact_sink rw_safety_sink(rw_safety *s, const rw_contact_sink *next)
 {
-    if (next)
-        s->next = *next;
-    else
-        memset(&s->next, 0, sizeof s->next);
-    rw_contact_sink k = {rw_safety_push, s};
-    return k;
+    return rw_contact_sink_chain(&s->next, next, rw_safety_push, s);
 }
 
 /* Rate the current sample: Y/Q against the limit, wheels without load. */
