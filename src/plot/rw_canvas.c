@@ -513,6 +513,23 @@ static int emit_run(rw_canvas *c, int n, const double *p, double width, rw_color
     return 0;
 }
 
+/* The run of points collected so far drawn, a new one begun. */
+static int end_run(rw_canvas *c, size_t *len, double width, rw_color color)
+{
+    RW_CHECK(emit_run(c, (int)(*len / 2), c->run, width, color));
+    *len = 0;
+    return 0;
+}
+
+/* The last run drawn, and the triangles of a multisampled canvas flushed. */
+static int end_polyline(rw_canvas *c, size_t *len, double width, rw_color color)
+{
+    RW_CHECK(end_run(c, len, width, color));
+    if (c->aa_mode == RW_CANVAS_AA_MSAA)
+        flush_tris(c, color);
+    return 0;
+}
+
 int rw_canvas_polyline(rw_canvas *c, int n, const double *xy, double width, rw_color color,
                        const double *dash, int ndash, int closed)
 {
@@ -531,16 +548,12 @@ int rw_canvas_polyline(rw_canvas *c, int n, const double *xy, double width, rw_c
             int j = i % n;
             double x = xy[2 * j], y = xy[2 * j + 1];
             if (!isfinite(x) || !isfinite(y)) {
-                RW_CHECK(emit_run(c, (int)(len / 2), c->run, width, color));
-                len = 0;
+                RW_CHECK(end_run(c, &len, width, color));
                 continue;
             }
             RW_CHECK(run_push(c, &len, x, y));
         }
-        RW_CHECK(emit_run(c, (int)(len / 2), c->run, width, color));
-        if (c->aa_mode == RW_CANVAS_AA_MSAA)
-            flush_tris(c, color);
-        return 0;
+        return end_polyline(c, &len, width, color);
     }
     int phase = 0;
     double left;
@@ -553,8 +566,7 @@ int rw_canvas_polyline(rw_canvas *c, int n, const double *xy, double width, rw_c
         int j = i % n;
         double x = xy[2 * j], y = xy[2 * j + 1];
         if (!isfinite(x) || !isfinite(y)) {
-            RW_CHECK(emit_run(c, (int)(len / 2), c->run, width, color));
-            len = 0;
+            RW_CHECK(end_run(c, &len, width, color));
             px = py = NAN;
             continue;
         }
@@ -571,8 +583,7 @@ int rw_canvas_polyline(rw_canvas *c, int n, const double *xy, double width, rw_c
             double qx = sx + (x - sx) * f, qy = sy + (y - sy) * f;
             if (phase % 2 == 0) {
                 RW_CHECK(run_push(c, &len, qx, qy));
-                RW_CHECK(emit_run(c, (int)(len / 2), c->run, width, color));
-                len = 0;
+                RW_CHECK(end_run(c, &len, width, color));
             } else {
                 len = 0;
                 RW_CHECK(run_push(c, &len, qx, qy));
@@ -589,10 +600,7 @@ int rw_canvas_polyline(rw_canvas *c, int n, const double *xy, double width, rw_c
         px = x;
         py = y;
     }
-    RW_CHECK(emit_run(c, (int)(len / 2), c->run, width, color));
-    if (c->aa_mode == RW_CANVAS_AA_MSAA)
-        flush_tris(c, color);
-    return 0;
+    return end_polyline(c, &len, width, color);
 }
 
 int rw_canvas_triangles(rw_canvas *c, int nv, const float *xyz, const uint8_t *rgba, int depth_test)
