@@ -10,6 +10,7 @@ import math
 import os
 import sys
 import datetime
+import re
 
 
 def read_csv(path):
@@ -510,12 +511,23 @@ def erri(out_root, case):
     def nocycle(run):
         i = (run["steps"][0].get("indices") or {}) if run and run["steps"] else {}
         return i.get("critical_speed_no_cycle_kmh")
+
+    def fold_point(run):
+        """The run with a cycle at the critical speed: (amplitude mm, found by a retry)."""
+        i = (run["steps"][0].get("indices") or {}) if run and run["steps"] else {}
+        v = i.get("critical_speed_kmh")
+        pts = [p for p in (i.get("continuation") or []) if p.get("cycle") and num(p.get("amplitude_mm"))]
+        at = [p for p in pts if num(v) and abs(p["speed_kmh"] - v) < 1e-6]
+        if not at:
+            return None, None
+        tried = any("retry" in p for p in (i.get("continuation") or []))
+        return at[-1]["amplitude_mm"], (any(p.get("retry") for p in pts) if tried else None)
     cx = []
     for d in variant_names(out_root, case):
         if d.startswith(case + "__cx"):
             r = load(out_root, d)
             v, above, lin = crit_of(r)
-            cx.append((float(d.split("__cx")[1]), v, above, lin, nocycle(r)))
+            cx.append((float(d.split("__cx")[1]), v, above, lin, nocycle(r), fold_point(r)))
     cx.sort()
     pert = {}
     for d in variant_names(out_root, case):
@@ -528,56 +540,36 @@ def erri(out_root, case):
                    "src/dyn/rw_hunting.c): from 720 km/h with every wheelset 6 mm off centre, down in 18 km/h "
                    "steps, each run 1500 m from the last cycle's state, bisection to 1.8 km/h where the cycle "
                    "dies (alive: at least 0.1 mm of the leading wheelset after the transient and not decaying; "
-                   "the cycles collapse from about 0.4–0.6 mm at their fold).  The anti-yaw damping is not in "
+                   "the cycles collapse from about 0.4–0.7 mm at their fold).  Wherever the followed cycle dies, "
+                   "one more run starts from its last state times 0.7 (`indices.continuation_shrink`), and the "
+                   "continuation goes on along a smaller cycle when that run lands on one, so the result is the "
+                   "lowest fold of the nested cycles reached (– in the retry column: a run made before the "
+                   "retry existed).  The anti-yaw damping is not in "
                    "001 (the vehicle file assumes 250 kN s/m per damper, data/vehicles/erri_wagon.yaml):\n")
         out.append(f"| anti-yaw damping kN s/m | V_crit km/h (continuation) | no cycle at km/h | error vs {vc:.0f} | "
-                   "linear estimate km/h | perturbation (001 §5.1) km/h |")
-        out.append("|---|---|---|---|---|---|")
-        for c_, v, above, lin, dead in cx:
+                   "cycle at V_crit mm | on a smaller cycle found by a retry | linear estimate km/h | "
+                   "perturbation (001 §5.1) km/h |")
+        out.append("|---|---|---|---|---|---|---|---|")
+        for c_, v, above, lin, dead, (amp, retry) in cx:
             pv = pert.get(c_)
-            out.append(f"| {c_:.0f} | {crit_text(v, above)} | {kmh(dead)} | {pct(v, vc) if num(v) else '–'} | "
-                       f"{kmh(lin)} | {crit_text(pv[0], pv[1]) if pv else '–'} |")
+            out.append(f"| {c_:.0f} | {fmt(v, 1) if num(v) else crit_text(v, above)} | {fmt(dead, 1) if num(dead) else '–'} | "
+                       f"{pct(v, vc) if num(v) else '–'} | {fmt(amp, 2) if num(amp) else '–'} | "
+                       f"{'–' if retry is None else 'yes' if retry else 'no'} | {kmh(lin)} | {crit_text(pv[0], pv[1]) if pv else '–'} |")
         out.append("")
-        fin = [(c_, v) for c_, v, _, _, _ in cx if num(v)]
+        fin = [(c_, v) for c_, v, *_ in cx if num(v)]
         res = 1.8 + 1e-6
         mono = all(v1 >= v0 - res for (_, v0), (_, v1) in zip(fin, fin[1:]))
-        steps = [v1 - v0 for (_, v0), (_, v1) in zip(fin, fin[1:])]
+        steps = [(v1 - v0, c0, c1) for (c0, v0), (c1, v1) in zip(fin, fin[1:])]
+        rise = max(steps) if steps else None
+        fall = min(steps) if steps else None
         out.append(f"Monotone in the damping within the continuation's resolution (1.8 km/h): "
-                   f"{'yes' if mono else 'no'}; largest step between neighbouring dampings "
-                   f"{max(steps) if steps else float('nan'):.0f} km/h."
+                   f"{'yes' if mono else 'no'}"
+                   + (f"; the largest rise between neighbouring dampings is {rise[0]:.1f} km/h "
+                      f"({rise[1]:.0f} → {rise[2]:.0f} kN s/m), the largest fall {max(0.0, -fall[0]):.1f} km/h"
+                      if steps else "") + "."
                    + ("  The perturbation search of 001 §5.1 gave "
                       + ", ".join(f"{crit_text(pert[k][0], pert[k][1])} km/h at {k:.0f} kN s/m" for k in sorted(pert))
                       + "." if pert else "") + "\n")
-        # above the largest step: where the followed tread cycle dropped onto a smaller one
-        # (an amplitude drop between neighbouring speeds at least 2.5 times the one before,
-        # above the last 30 % of the run down): the large cycle's branch ended there
-        def branch_end(cx_value):
-            r = load(out_root, f"{case}__cx{cx_value:g}")
-            pts = ((r["steps"][0].get("indices") or {}).get("continuation") or []) if r and r["steps"] else []
-            alive = [p for p in pts if p.get("cycle") and num(p.get("amplitude_mm"))]
-            alive = [p for i, p in enumerate(alive) if i == 0 or p["speed_kmh"] < alive[i - 1]["speed_kmh"]]
-            for a0, a, b in zip(alive, alive[1:], alive[2:]):
-                d0, d1 = a0["amplitude_mm"] - a["amplitude_mm"], a["amplitude_mm"] - b["amplitude_mm"]
-                if d0 > 0 and d1 > 2.5 * d0 and b["amplitude_mm"] < 0.85 * a["amplitude_mm"]:
-                    return a, b
-            return None
-        if steps and max(steps) > 20:
-            j = steps.index(max(steps))
-            lo_cx, hi_cx = fin[j][0], fin[j + 1][0]
-            above = [(c_, branch_end(c_)) for c_, _ in fin[j + 1:]]
-            found = [(c_, e) for c_, e in above if e]
-            out.append(f"The largest step lies between {lo_cx:.0f} and {hi_cx:.0f} kN s/m.  "
-                       + (("Above it the followed tread cycle drops onto a smaller one at high speed, where the large "
-                           "cycle's branch ends: " + "; ".join(
-                               f"{c_:.0f} kN s/m: {e[0]['amplitude_mm']:.2f} mm at {e[0]['speed_kmh']:.0f} km/h → "
-                               f"{e[1]['amplitude_mm']:.2f} mm at {e[1]['speed_kmh']:.0f} km/h" for c_, e in found)
-                           + ".  ") if found else "")
-                       + f"Up to {lo_cx:.0f} kN s/m the large branch reaches down to the critical speed; above, the "
-                       "continuation ends on a smaller cycle (0.4–0.7 mm near its fold) whose fold hardly follows "
-                       "the anti-yaw damping: "
-                       + ", ".join(f"{v:.1f}" for _, v in fin[j + 1:])
-                       + " km/h, within a few km/h of each other but not monotone (the bifurcation diagrams "
-                       "below; docs/notes/erri_tread_brake.md).\n")
     out += figures_md(case, (("bifurcation_new_cx135", "bifurcation diagram, new wheel, 135 kN s/m"),
                              ("bifurcation_new_cx250", "bifurcation diagram, new wheel, 250 kN s/m (as assumed)"),
                              ("bifurcation_new_cx300", "bifurcation diagram, new wheel, 300 kN s/m (the large "
@@ -681,15 +673,8 @@ def erri(out_root, case):
                 f"{crit_text(b250[1], b250[2])} km/h ({pct(b250[1], vc)} against 001's {vc:.0f} km/h; linear "
                 f"estimate {kmh(b250[3])} km/h).  ")
     if mono is not None:
-        jumps = [(c0, c1, v0, v1) for (c0, v0), (c1, v1) in zip(fin, fin[1:]) if abs(v1 - v0) > 60]
         txt += ("The continuation's scan over the damping is " + ("monotone" if mono else "NOT monotone") +
-                " within its 1.8 km/h resolution")
-        if jumps:
-            txt += ("; it rises smoothly up to " + f"{jumps[0][0]:.0f} kN s/m ({jumps[0][2]:.0f} km/h) and steps to "
-                    f"{jumps[0][3]:.0f} km/h at {jumps[0][1]:.0f} kN s/m, where the large tread cycle's branch does "
-                    "not reach down: it ends at high speed and the cycle left is a smaller one whose fold "
-                    "does not follow the anti-yaw damping (the section above)")
-        txt += ".  "
+                " within its 1.8 km/h resolution (the table above).  ")
     txt += ("The cycles collapse from a finite amplitude at their fold (0.4–0.6 mm of the leading wheelset), "
             "so the threshold of a cycle (`indices.cycle_amplitude`, 0.1 mm, and not decaying) lies well "
             "below it and the fold, not the crossing of a threshold, is what is found.  ")
@@ -718,8 +703,11 @@ def crh2(out_root, case):
     km = [0.0] + [st["mileage_km"] for st in st1]
     dep = [0.0] + [st["max_wear_mm"] for st in st1]
     out = ["## CRH2 EMU on the Wuhan – Guangzhou line (paper 002)\n"]
+    m_d = re.search(r"^\s*wheel_step_depth:\s*([0-9.]+)", open(f"config/{case}.yaml").read(), re.M)
+    dstep = float(m_d.group(1)) if m_d else float("nan")
     out.append(f"Case `config/{case}.yaml`: the curve shares of 002 Table 2 on one {s['line_length_km']:.0f} km line, "
-               f"LMA / CN60 1:40, USFD, {len(st1)} steps of D_step = 0.1 mm (002 §3.1), rigid track.  "
+               f"LMA / CN60 1:40, USFD, {len(st1)} steps of D_step = {dstep:g} mm on the wheel mean (002 §3.1 "
+               f"takes 0.1 mm, not converged here: section \"CRH2, step size\" above), rigid track.  "
                f"Run time {s['wall_s']:.0f} s.\n")
     out.append("### Maximum wheel wear depth vs mileage (most worn wheel; 002 §3.1, data/measured/crh2_wear_depth.csv)\n")
     out.append("Compared by the mileage at which the simulated deepest wear reaches each measured depth (the run "
@@ -773,10 +761,11 @@ def crh2(out_root, case):
     out.append("- **Profiles.** The LMA wheel and CN60 rail are generated from their public descriptions "
                "(data/profiles); small differences of the tread slope change the conicity and the "
                "steady curving creepages, hence the tread wear rate.")
-    out.append("- **Straight track** gives no wear at all in this model (a centred wheelset on a perfect rigid "
-               "track has no creepage); the field wheels wear on straights from irregularities and hunting, "
-               "which 002 includes through its track excitation.  This alone makes the model's wear rate a "
-               "curve-only rate spread over the whole mileage.")
+    out.append("- **Straight track.** The case's track is smooth: on straights the wheels wear only through "
+               "the traction against the train's running resistance (Fx/N ≈ 0.03 on the motored wheels).  The "
+               "field wheels also wear there from the track's irregularities, which neither the case nor 002's "
+               "text includes (docs/validation/current.md gives what the German low-disturbance spectrum does "
+               "to the first step).")
     if bd:
         out.append(f"- **Worn band.** Simulated {bd[0]:+.0f} … {bd[1]:+.0f} mm vs measured −20 … +25 mm.")
     out.append("")
@@ -1037,40 +1026,96 @@ SECTIONS = {"erri_tread_brake": erri, "crh2_wuhan_guangzhou": crh2, "metro_tempe
             "vietnam_hsr": vietnam}
 
 
+# The heading each case's section starts with and the first cell of its summary rows:
+# a case whose runs are not in out/validation keeps its section and rows from the
+# document as it stands (rerunning one case keeps the others).
+HEADINGS = {"florence_tram": ("## Florence tram line", "| Florence tram (004)"),
+            "erri_tread_brake": ("## ERRI wagon with tread brakes", "| ERRI wagon (001)"),
+            "crh2_wuhan_guangzhou": ("## CRH2 EMU", "| CRH2 (002)"),
+            "metro_temperature": ("## Metro line of paper 000", "| metro (000)"),
+            "vietnam_hsr": ("## ERRI high-speed vehicle", "| Vietnam HSR (003)")}
+
+
+def old_sections(doc):
+    """The '## ' sections of the existing document: [(heading line, text)]."""
+    if not os.path.exists(doc):
+        return []
+    out, cur = [], None
+    for line in open(doc).read().split("\n"):
+        if line.startswith("## "):
+            cur = [line]
+            out.append(cur)
+        elif cur is not None:
+            cur.append(line)
+    return [(c[0], "\n".join(c).rstrip() + "\n") for c in out]
+
+
+def kept_case(olds, case):
+    """The old section and summary rows of a case without runs (None, [] when absent)."""
+    head, row = HEADINGS.get(case, (None, None))
+    text = next((t for h, t in olds if head and h.startswith(head)), None)
+    summ = next((t for h, t in olds if h.startswith("## Summary")), "")
+    rows = [l for l in summ.split("\n") if row and l.startswith(row)]
+    return text, rows
+
+
+def run_date(out_root, case):
+    try:
+        r = json.load(open(os.path.join(out_root, case, "run.json")))
+        return r["end_time"][:10]
+    except (OSError, KeyError, ValueError):
+        return None
+
+
 def main():
     out_root, doc = sys.argv[1], sys.argv[2]
-    cases = sys.argv[3:] or [c for c in CASES if os.path.exists(os.path.join(out_root, c, "summary.json"))]
+    cases = sys.argv[3:] or CASES
+    olds = old_sections(doc)
     parts = ["# Validation against the papers' measurements\n",
-             f"Generated by `make validate` (tools/validate.sh) on {datetime.date.today().isoformat()}. "
+             f"Generated by `make validate` (tools/validate.sh), last on {datetime.date.today().isoformat()}. "
              "Every table below is recomputed from the runs' `summary.json` and the measured data in "
              "`data/measured/`; nothing is typed in by hand except the papers' reference numbers quoted in the "
-             "'paper' columns.  Run times are wall times on the 2-core machine, measured while the cases "
-             "ran side by side (docs/performance.md has the timings of the main job alone).\n"]
-    summary = []
+             "'paper' columns.  Each case section gives the date of its run; a case rerun alone "
+             "(`make validate CASES=...`) replaces its own section and keeps the others.  Run times are "
+             "wall times on the 2-core machine, measured while the cases ran side by side "
+             "(docs/performance.md has the timings of the main job alone).\n"]
+    current = "docs/validation/current.md"
+    if os.path.exists(current):
+        # what the model as it stands gives where the case sections are older than a change
+        parts.append(open(current).read())
+    summary_rows = []
     body = []
     for c in cases:
         path = os.path.join(out_root, c, "summary.json")
         if not os.path.exists(path):
+            text, rows = kept_case(olds, c)
+            if text:
+                body.append(text)
+                summary_rows += rows
             continue
         if c.startswith("florence"):
             text, _ = florence(out_root, c)
-            summary += florence_summary(out_root, c)
+            sm = florence_summary(out_root, c)
         elif c in SECTIONS:
             text, sm = SECTIONS[c](out_root, c)
-            summary += sm
         else:
             s = json.load(open(path))
-            text = f"## {c}\n\nRun time {s['wall_s']:.0f} s.\n"
+            text, sm = f"## {c}\n\nRun time {s['wall_s']:.0f} s.\n", []
+        date = run_date(out_root, c)
+        if date:
+            first, _, rest = text.partition("\n")
+            text = f"{first}\n\nRun of {date}.\n{rest}"
         body.append(text)
+        summary_rows += [f"| {case} | {q} | {p} | {r} | {e} | {fmt(t, 0) if num(t) else ''} |"
+                         for case, q, p, r, e, t in sm]
         notes_case = os.path.join("docs", "notes", c + ".md")
         if os.path.exists(notes_case):
             body.append(open(notes_case).read())
-    if summary:
+    if summary_rows:
         parts.append("## Summary\n")
         parts.append("| case | quantity | paper / field | railwear | comparison | run time s |")
         parts.append("|---|---|---|---|---|---|")
-        for case, q, p, r, e, t in summary:
-            parts.append(f"| {case} | {q} | {p} | {r} | {e} | {fmt(t, 0) if num(t) else ''} |")
+        parts += summary_rows
         parts.append("")
         parts.append("The model over-predicts the wear rate on every case with measured mileages; the wear "
                      "constants are the papers' and were not tuned.  Each section says where and why.\n")
