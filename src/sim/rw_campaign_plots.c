@@ -116,14 +116,21 @@ static int finish_plot(const char *path, int rc)
 /* ---- the reported wheel over rail step 1 ---------------------------------------------- */
 
 /* Its curves from the step files: the profiles (the new one first, then every step's
- * when they are written), the cumulative wear and the crack depth over y. */
+ * when they are written), the cumulative wear and the crack depth over y.  With more
+ * steps than a figure holds curves, every stride-th step and the last are drawn. */
 static int gather_wheel(const rw_campaign *cp, const char *wname, curves *prof, curves *wear, curves *crack)
 {
     char file[PL_PATH], rel[256], col[64];
+    size_t n1 = 0;
+    while (n1 < cp->nsteps && cp->steps[n1].rail_step == 1)
+        n1++;
+    const size_t stride = 1 + (n1 > 0 ? (n1 - 1) / (PL_MAX_CURVES - 1) : 0);
     RW_CHECK(rw_path_join(file, PL_PATH, cp->out_dir, "profiles/wheel_new.txt"));
     RW_CHECK(curves_add_profile_file(prof, file, RW_PROFILE_WHEEL, 0.0));
-    for (size_t k = 0; k < cp->nsteps && cp->steps[k].rail_step == 1; k++) {
+    for (size_t k = 0; k < n1; k++) {
         const rw_step_record *r = &cp->steps[k];
+        if ((k + 1) % stride != 0 && k + 1 != n1)
+            continue;
         snprintf(rel, sizeof rel, "steps/r%02d_w%02d/wheel_%s.txt", r->rail_step, r->wheel_step, wname);
         RW_CHECK(rw_path_join(file, PL_PATH, cp->out_dir, rel));
         if (cp->c->output.profiles_csv)
