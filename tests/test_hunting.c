@@ -184,6 +184,15 @@ static void test_continuation_describing_function(void **state)
         if (p->alive && A > 1.5 * a_min)
             assert_close(p->amplitude, A, 0.15, 0);
     }
+    /* one cycle family (lambda_e falls monotonically with A): the retries from the
+     * shrunk cycle where it dies find nothing, and at least one was made */
+    int retries = 0;
+    for (size_t k = 0; k < r->npoints; k++)
+        if (r->points[k].restart) {
+            retries++;
+            assert_false(r->points[k].alive);
+        }
+    assert_true(retries > 0);
     /* the lowest speed with a cycle >= a_min; the linear speed bounds it from below */
     assert_close(r->V, V_star, 0.05, 0);
     assert_true(r->V > V_lin);

@@ -179,14 +179,24 @@ static int add_point(rw_hunting_result *r, const rw_hunting_point *p)
     return 0;
 }
 
-/* The followed cycle died at V: one run at V from the last cycle's state cyc
- * times shrink (hunting.h).  *alive = 1 with the end state in trial when a
- * smaller cycle lives there, 0 when not (or when retries are off). */
-static int retry_shrunk(int *alive, rw_hunting_result *out, double *trial, const double *cyc, size_t ns,
-                        const rw_vehicle *v, const rw_wrgeom_table *const *tables, double V,
-                        const rw_hunting_options *opt)
+/* One run of the continuation at V from the last cycle's state cyc; when the
+ * cycle has died there, one more run from cyc times shrink (hunting.h: a smaller
+ * cycle that lives at V).  *alive = 1 with the state to go on from in trial (start
+ * when the run failed: its state is not kept), 0 when no cycle lives at V. */
+static int run_from_cycle(int *alive, rw_hunting_result *out, double *trial, const double *cyc, const double *start,
+                          size_t ns, const rw_vehicle *v, const rw_wrgeom_table *const *tables, double V,
+                          const rw_hunting_options *opt)
 {
     rw_hunting_point pt;
+    memcpy(trial, cyc, ns * sizeof *trial);
+    RW_CHECK(rw_hunting_run_at(&pt, trial, v, tables, V, opt));
+    RW_CHECK(add_point(out, &pt));
+    if (pt.alive) {
+        if (pt.failed)
+            memcpy(trial, start, ns * sizeof *trial);
+        *alive = 1;
+        return 0;
+    }
     *alive = 0;
     if (!(opt->shrink > 0))
         return 0;
@@ -237,19 +247,14 @@ int rw_hunting_continuation(rw_hunting_result *out, const rw_vehicle *v, const r
     v_cyc = opt.v_start;
     /* lower the speed step by step from the last cycle */
     for (double V = v_cyc - opt.v_step; V > opt.v_min - 1e-9; V -= opt.v_step) {
-        memcpy(trial, cyc, ns * sizeof *trial);
-        RW_TRY(rw_hunting_run_at(&pt, trial, v, tables, V, &opt));
-        RW_TRY(add_point(out, &pt));
-        if (!pt.alive) {
-            int smaller;
-            RW_TRY(retry_shrunk(&smaller, out, trial, cyc, ns, v, tables, V, &opt));
-            if (!smaller) {
-                v_dead = V;
-                break;
-            }
+        int alive;
+        RW_TRY(run_from_cycle(&alive, out, trial, cyc, start, ns, v, tables, V, &opt));
+        if (!alive) {
+            v_dead = V;
+            break;
         }
         v_cyc = V;
-        memcpy(cyc, pt.failed ? start : trial, ns * sizeof *cyc);
+        memcpy(cyc, trial, ns * sizeof *cyc);
     }
     if (isnan(v_dead)) {
         out->V = v_cyc; /* alive down to v_min */
@@ -258,19 +263,14 @@ int rw_hunting_continuation(rw_hunting_result *out, const rw_vehicle *v, const r
     /* bisection between the last speed with a cycle and the first without */
     while (v_cyc - v_dead > opt.tol) {
         double mid = 0.5 * (v_cyc + v_dead);
-        memcpy(trial, cyc, ns * sizeof *trial);
-        RW_TRY(rw_hunting_run_at(&pt, trial, v, tables, mid, &opt));
-        RW_TRY(add_point(out, &pt));
-        if (!pt.alive) {
-            int smaller;
-            RW_TRY(retry_shrunk(&smaller, out, trial, cyc, ns, v, tables, mid, &opt));
-            if (!smaller) {
-                v_dead = mid;
-                continue;
-            }
+        int alive;
+        RW_TRY(run_from_cycle(&alive, out, trial, cyc, start, ns, v, tables, mid, &opt));
+        if (alive) {
+            v_cyc = mid;
+            memcpy(cyc, trial, ns * sizeof *cyc);
+        } else {
+            v_dead = mid;
         }
-        v_cyc = mid;
-        memcpy(cyc, pt.failed ? start : trial, ns * sizeof *cyc);
     }
     out->V = v_cyc;
     out->v_dead = v_dead;
