@@ -202,6 +202,41 @@ static void test_curvatures(void **state)
     assert_int_equal(rw_hertz_curvatures(&A, &B, 0.46, INFINITY, INFINITY, 0.0), RW_EINPUT);
 }
 
+/* HZ-P: the cut Hertz field carries N.  Independent check: a midpoint sum over the
+ * widened ellipse of min(s p0 u, p_c) sqrt(1 - x^2 / (a s u)^2), u = sqrt(1 - eta^2),
+ * against N = (2/3) pi a b p0; the limits s(1) = 1 and s^2 -> 8 / (3 pi qc) as qc -> 0
+ * (every strip at p_c: N = (pi^2 / 4) p_c a b s^2). */
+static void test_pressure_cut(void **state)
+{
+    (void)state;
+    assert_close(rw_hertz_cut_load(1.0), 4.0 / 3.0, 1e-15, 0);
+    double s;
+    assert_int_equal(rw_hertz_cut_scale(1.0, &s), 0);
+    assert_close(s, 1.0, 0, 0);
+    assert_int_equal(rw_hertz_cut_scale(2.0, &s), 0);
+    assert_close(s, 1.0, 0, 0);
+    const double qcs[] = {0.9, 0.5, 0.2, 0.05};
+    for (size_t k = 0; k < 4; k++) {
+        double qc = qcs[k];
+        assert_int_equal(rw_hertz_cut_scale(qc, &s), 0);
+        const int n = 1200;
+        double sumN = 0.0; /* a = b = p0 = 1 */
+        for (int j = 0; j < n; j++) {
+            double eta = (j + 0.5) / n * 2.0 - 1.0, u = sqrt(1.0 - eta * eta), pk = fmin(s * u, qc);
+            double ha = s * u, dy = 2.0 * s / n;
+            for (int i = 0; i < n; i++) {
+                double x = ((i + 0.5) / n * 2.0 - 1.0) * ha;
+                sumN += pk * sqrt(1.0 - x * x / (ha * ha)) * (2.0 * ha / n) * dy;
+            }
+        }
+        print_message("cut at %.2f p0: s = %.6f, load %.6f of Hertz's\n", qc, s, sumN / (2.0 * M_PI / 3.0));
+        assert_close(sumN, 2.0 * M_PI / 3.0, 2e-4, 0);
+    }
+    assert_int_equal(rw_hertz_cut_scale(1e-4, &s), 0);
+    assert_close(s * s, 8.0 / (3.0 * M_PI * 1e-4), 0.01, 0);
+    assert_int_equal(rw_hertz_cut_scale(0.0, &s), RW_EINPUT);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -222,7 +257,7 @@ int main(void)
         cmocka_unit_test(test_circle_closed_form), cmocka_unit_test(test_contact_case),
         cmocka_unit_test(test_table_vs_root_find), cmocka_unit_test(test_spring),
         cmocka_unit_test(test_elastic),           cmocka_unit_test(test_curvatures),
-        cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_pressure_cut),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -252,6 +252,87 @@ static void test_fastsim_full_slip(void **state)
     rw_wearacc_free(acc);
 }
 
+/* damage.pressure_cut: hardness (HZ-P).  N = 5e4 N on a = 5, b = 1 mm gives p0 = 4.77 GPa,
+ * above the softer body's 254 HB = 2.49 GPa: the patch widens and no cell carries more
+ * than the hardness.  In full slip at mu 0.1, xi 0.04 every cut cell has
+ * I_w <= mu p_c xi = 9.96 N/mm^2 < 10.4 (mild), so the wear volume is the mild law's
+ * 5.3 I_w integrated: 5.3e-9 mu N xi / rho per m rolled whatever the pressure shape,
+ *   = 5.3e-9 * 0.1 * 5e4 * 0.04 / 7850 * 100 m / (2 pi 0.46) = 4.671954e-9 m^2.
+ * Without the cut the central cells reach 19 N/mm^2 (severe, K 55.1 < 5.3 I_w). */
+static void test_pressure_cut(void **state)
+{
+    (void)state;
+    rw_material wm, rm;
+    material(&wm, RW_MATERIAL_WHEEL, 254);
+    material(&rm, RW_MATERIAL_RAIL, 280);
+    rw_wearacc_options o;
+    rw_wearacc_options_default(&o);
+    assert_int_equal(o.pressure_cut, RW_WEARACC_CUT_HARDNESS); /* the default */
+    o.nx = 40;
+    o.ny = 40;
+    o.rcf = 0;
+    rw_contact_state st = base_state();
+    st.N = 5e4;
+    st.mu = 0.1;
+    st.xi = 0.04;
+    st.V = 20.0;
+    st.ds = 100.0;
+    st.rolling_radius = 0.46;
+    st.s_wheel = 0.1;
+    st.s_rail = 0.06;
+    double vol[2];
+    for (int cut = 0; cut < 2; cut++) {
+        o.pressure_cut = cut ? RW_WEARACC_CUT_HARDNESS : RW_WEARACC_CUT_NONE;
+        rw_wearacc *acc = NULL;
+        assert_int_equal(rw_wearacc_new(&acc, &o, &wm, &rm), 0);
+        assert_int_equal(rw_wearacc_begin_case(acc, 1.0, 1000.0), 0);
+        assert_int_equal(rw_wearacc_push(acc, &st), 0);
+        rw_wearacc_grid g = rw_wearacc_wheel_grid(acc);
+        vol[cut] = sum(rw_wearacc_wheel_depth(acc, 0), g.n) * g.ds;
+        rw_wearacc_stats stt;
+        rw_wearacc_get_stats(acc, &stt);
+        assert_int_equal(stt.cut, (size_t)cut);
+        rw_wearacc_free(acc);
+    }
+    print_message("pressure cut: wheel section volume %.6e m^2 (mild analytic 4.671954e-9, %.2f %%), "
+                  "uncut %.6e\n", vol[1], 100.0 * (vol[1] / 4.671954e-9 - 1.0), vol[0]);
+    assert_close(vol[1], 4.671954e-9, 0.03, 0);
+    assert_true(vol[0] < 0.9 * vol[1]); /* the uncut centre is severe */
+    /* the pressure of the cut patch: no cell above the hardness, the total N */
+    rw_fastsim_ws *ws = rw_fastsim_ws_new(40, 40);
+    double s;
+    const double p0 = 1.5 * st.N / (M_PI * st.a * st.b), pc = 254 * RW_HB_TO_PA;
+    assert_int_equal(rw_hertz_cut_scale(pc / p0, &s), 0);
+    double y[40], ha[40], pk[40], as = st.a * s, bs = st.b * s;
+    for (int j = 0; j < 40; j++) {
+        double eta = (j + 0.5) / 20.0 - 1.0, u = sqrt(1.0 - eta * eta);
+        y[j] = eta * bs;
+        ha[j] = as * u;
+        pk[j] = fmin(s * p0 * u, pc);
+    }
+    rw_fastsim_input in = RW_FASTSIM_INPUT_INIT;
+    in.a = as;
+    in.b = bs;
+    in.G = 8.2e10;
+    in.nu = 0.283;
+    in.N = st.N;
+    in.mu = 0.1;
+    in.V = 20.0;
+    rw_fastsim_patch pt = {40, 2.0 * bs / 40, y, ha, pk, NULL, NULL, as, bs};
+    rw_fastsim_result res;
+    assert_int_equal(rw_fastsim_solve_patch(ws, &in, &pt, &res), 0);
+    double pmax = 0.0, total = 0.0;
+    for (int j = 0; j < 40; j++)
+        for (int i = 0; i < 40; i++) {
+            pmax = fmax(pmax, ws->pn[(size_t)j * 40 + i]);
+            total += ws->pn[(size_t)j * 40 + i] * ws->dx[j] * ws->dy;
+        }
+    print_message("pressure cut: s = %.4f, p_max %.4g Pa (hardness %.4g), total %.6g N\n", s, pmax, pc, total);
+    assert_close(total, st.N, 1e-9, 0);
+    assert_true(pmax < 1.02 * pc);
+    rw_fastsim_ws_free(ws);
+}
+
 static void test_sampling_invariance_and_cases(void **state)
 {
     (void)state;
@@ -520,6 +601,7 @@ int main(void)
         cmocka_unit_test(test_hand_wear_rate),
         cmocka_unit_test(test_volume_conservation),
         cmocka_unit_test(test_fastsim_full_slip),
+        cmocka_unit_test(test_pressure_cut),
         cmocka_unit_test(test_sampling_invariance_and_cases),
         cmocka_unit_test(test_wheel_rail_laws_differ),
         cmocka_unit_test(test_errors_and_clipping),

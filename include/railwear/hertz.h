@@ -63,6 +63,18 @@ int rw_hertz_stiffness(double *out_K, double A, double B, double Estar);
 /* Normal force and patch from an approach delta >= 0 (inverse of the spring). */
 int rw_hertz_from_approach(rw_hertz *out, double delta, double A, double B, double Estar);
 
+/* Elastic-perfectly-plastic cut of the Hertz pressure at a flow pressure p_c = qc p0
+ * (HZ-P, docs/references.md).  The ellipse is scaled by s >= 1 (semi-axes a s, b s, peak
+ * s p0: the elastic field of a deeper approach) and the pressure of every lateral strip
+ * is cut at p_c: strip peak min(s p0 u, p_c), strip half-length a s u, u = sqrt(1 - eta^2),
+ * eta = y / (b s).  The load of that field is (pi/2) a b p0 s^3 F(qc / s) with
+ *   F(q) = q (e1 q + asin e1) + 2 [(1 - e1) - (1 - e1^3) / 3],  e1 = sqrt(1 - q^2)
+ * (F(1) = 4/3: Hertz), so it carries Hertz's N when s^3 F(qc / s) = 4/3.
+ * rw_hertz_cut_load: F(q) for q in (0, 1] (q >= 1: 4/3).
+ * rw_hertz_cut_scale: that s (1 when qc >= 1); RW_EINPUT when qc <= 0. */
+double rw_hertz_cut_load(double q);
+int rw_hertz_cut_scale(double qc, double *s);
+
 /* Curvature sums from wheel/rail geometry:
  *   R        wheel rolling radius (m, > 0),
  *   r_wheel  wheel transverse profile radius at the contact (m; INFINITY = flat

@@ -30,6 +30,9 @@
 
 enum { RW_MATERIAL_WHEEL = 0, RW_MATERIAL_RAIL = 1 };
 
+/* Brinell HB (kgf/mm^2 of the ball's indentation) to Pa. */
+#define RW_HB_TO_PA 9.80665e6
+
 typedef struct rw_material {
     char *name;
     int kind;                 /* RW_MATERIAL_WHEEL | RW_MATERIAL_RAIL */

@@ -68,6 +68,11 @@
 /* Tangential solver on the Hertz ellipse (the patch model always uses FASTSIM strip by strip). */
 enum { RW_WEARACC_FASTSIM = 0, RW_WEARACC_FASTRIP = 1 /* fastrip.h */ };
 
+/* Plastic limit of the Hertz pressure in the sink (HZ-P, hertz.h rw_hertz_cut_scale):
+ * none, or the Brinell hardness of the softer body (HB x 9.80665 MPa, Tabor's flow
+ * pressure of a fully plastic contact, [Johnson] §6.2) with the patch widened to carry N. */
+enum { RW_WEARACC_CUT_NONE = 0, RW_WEARACC_CUT_HARDNESS = 1 };
+
 enum {
     RW_WEARACC_T_AMBIENT = 0, /* f(T) from the ambient temperature (000; DEFAULT) */
     RW_WEARACC_T_CONTACT = 1  /* from rw_contact_state.temperature (tread temperature) */
@@ -90,6 +95,7 @@ typedef struct rw_wearacc_options {
     double subsurface_limit;  /* p0/k shakedown limit for the region (4.0) */
     rw_contact_options contact; /* normal contact of each state (Hertz; kp.h; case section "contact") */
     int tangential;           /* RW_WEARACC_FASTSIM (default) | RW_WEARACC_FASTRIP on Hertz ellipses */
+    int pressure_cut;         /* RW_WEARACC_CUT_HARDNESS (default) | RW_WEARACC_CUT_NONE */
 } rw_wearacc_options;
 
 /* Defaults as listed above. */
@@ -128,6 +134,7 @@ typedef struct rw_wearacc_stats {
     size_t kp_fallback;       /* states of the KP model that took the Hertz path */
     size_t kp_window;         /* KP patches that reached the sampling window (40 mm) */
     size_t kp_reused;         /* KP patches solved on the gap sample of an earlier state */
+    size_t cut;               /* Hertz states whose pressure was cut (pressure_cut) */
 } rw_wearacc_stats;
 
 /* New sink for a wheel material and a rail material (borrowed: they must outlive

@@ -200,6 +200,39 @@ int rw_hertz_solve(rw_hertz *out, double N, double A, double B, double Estar)
     return 0;
 }
 
+double rw_hertz_cut_load(double q)
+{
+    if (q >= 1.0)
+        return 4.0 / 3.0;
+    const double e1 = sqrt(1.0 - q * q); /* |eta| below e1: the strip peak is cut (HZ-P) */
+    return q * (e1 * q + asin(e1)) + 2.0 * ((1.0 - e1) - (1.0 - e1 * e1 * e1) / 3.0);
+}
+
+static int cut_residual(void *ctx, double s, double *f)
+{
+    const double qc = *(const double *)ctx;
+    *f = s * s * s * rw_hertz_cut_load(qc / s) - 4.0 / 3.0;
+    return 0;
+}
+
+int rw_hertz_cut_scale(double qc, double *s)
+{
+    *s = 1.0;
+    if (!(qc > 0.0))
+        return RW_ERROR(RW_EINPUT, "pressure cut: p_c / p0 = %g must be > 0", qc);
+    if (qc >= 1.0)
+        return 0;
+    /* s^3 F(qc/s) grows with s and F(q) >= 4q/3, so it passes 4/3 below s = qc^-1/2 */
+    double hi = 1.0 / sqrt(qc) + 1.0, fx;
+    const rw_bracket_tol tol = {1e-12, 1e-12, 0.0, 200};
+    int rc = rw_root_brent(cut_residual, &qc, 1.0, hi, &tol, s, &fx);
+    if (rc < 0)
+        return rc;
+    if (rc != RW_BRACKET_CONVERGED)
+        return RW_ERROR(RW_ENUMERIC, "pressure cut: no scale found for p_c / p0 = %g", qc);
+    return 0;
+}
+
 int rw_hertz_stiffness(double *out_K, double A, double B, double Estar)
 {
     rw_hertz h;

@@ -49,6 +49,8 @@ struct rw_wearacc {
     double *sig_w, *sig_r;     /* per strip scratch */
     double *pos_w, *pos_r, *rad;/* per strip: arc length on wheel and rail, rolling radius */
     double *dxi, *phi;         /* per strip slip offsets of a KP patch */
+    double *cut;               /* 3 * cap_strip: y, half-length, peak of a cut Hertz patch */
+    double p_cut;              /* flow pressure of pressure_cut, Pa (0: no cut) */
     kp_slot slot[KP_SLOTS];    /* KP: gap samples (contact.model kik_piotrowski) */
     rw_kp_patch *patch;
     double weight, l_track;
@@ -81,12 +83,14 @@ void rw_wearacc_options_default(rw_wearacc_options *o)
     o->subsurface_limit = RW_SHAKEDOWN_SUBSURFACE_LIMIT;
     o->contact = (rw_contact_options)RW_CONTACT_OPTIONS_INIT;
     o->tangential = RW_WEARACC_FASTSIM;
+    o->pressure_cut = RW_WEARACC_CUT_HARDNESS;
 }
 
 static const char *const bound_names[] = {"elliptic", "parabolic", NULL};
 static const char *const flex_names[] = {"weighted", "three", NULL};
 static const char *const tsrc_names[] = {"ambient", "contact", NULL};
 static const char *const tang_names[] = {"fastsim", "fastrip", NULL};
+static const char *const cut_names[] = {"none", "hardness", NULL};
 
 static int options_validate(void *obj, const char *where)
 {
@@ -111,6 +115,9 @@ static const rw_cfg_key wearacc_keys[] = {
     {.name = "tangential", .type = RW_CFG_ENUM, .def = "fastsim", .enum_names = tang_names, .offset = OO(tangential),
      .help = "tangential solver on the Hertz ellipse: fastsim, or fastrip (strip theory, Sichani et al. 2016; "
              "Coulomb, elliptic bound, three flexibilities)"},
+    {.name = "pressure_cut", .type = RW_CFG_ENUM, .def = "hardness", .enum_names = cut_names, .offset = OO(pressure_cut),
+     .help = "plastic limit of the Hertz pressure: hardness (cut at the softer body's Brinell hardness, the "
+             "patch widened to carry N and solved strip by strip by FASTSIM; HZ-P) or none (elastic)"},
     {.name = "slip_friction", .type = RW_CFG_BOOL, .def = "false", .offset = OO(slip_friction),
      .help = "per-cell slip-dependent friction (001 eq. 8) instead of the state's mu"},
     {.name = "friction_mu0", .type = RW_CFG_DOUBLE, .def = "0.55", .min = 0.01, .max = 2, .offset = OO(friction.mu0),
@@ -201,8 +208,9 @@ int rw_wearacc_new(rw_wearacc **out, const rw_wearacc_options *opt, const rw_mat
     a->rad = malloc(a->cap_strip * sizeof(double));
     a->dxi = malloc(a->cap_strip * sizeof(double));
     a->phi = malloc(a->cap_strip * sizeof(double));
+    a->cut = malloc(3 * a->cap_strip * sizeof(double));
     if (!a->wheel_depth || !a->rail_depth || !a->rate_w || !a->rate_r || !a->sig_w || !a->sig_r || !a->pos_w ||
-        !a->pos_r || !a->rad || !a->dxi || !a->phi) {
+        !a->pos_r || !a->rad || !a->dxi || !a->phi || !a->cut) {
         rc = RW_ERROR(RW_ENOMEM, "out of memory");
         goto cleanup;
     }
@@ -227,6 +235,8 @@ int rw_wearacc_new(rw_wearacc **out, const rw_wearacc_options *opt, const rw_mat
             goto cleanup;
         }
     }
+    if (o->pressure_cut == RW_WEARACC_CUT_HARDNESS)
+        a->p_cut = RW_HB_TO_PA * fmin(wheel->hardness, rail->hardness);
     a->weight = 1.0;
     a->l_track = 0.0;
     a->ambient = o->ambient_temperature;
@@ -259,6 +269,7 @@ void rw_wearacc_free(rw_wearacc *a)
     free(a->rad);
     free(a->dxi);
     free(a->phi);
+    free(a->cut);
     for (int k = 0; k < KP_SLOTS; k++)
         rw_gap_ws_free(a->slot[k].ws);
     rw_kp_patch_free(a->patch);
@@ -570,6 +581,32 @@ static int push_kp(rw_wearacc *a, const rw_contact_state *st, const rw_fastsim_i
     return accumulate(a, st, a->ws, sqrt(ab * r), sqrt(ab / r));
 }
 
+/* One state on its Hertz ellipse with the pressure cut at a->p_cut (HZ-P): strips of
+ * the widened ellipse, each semi-elliptic along x with its peak cut, solved by the
+ * strip-wise FASTSIM with the widened ellipse's flexibilities. */
+static int push_cut(rw_wearacc *a, const rw_contact_state *st, rw_fastsim_input *in, double qc)
+{
+    double s;
+    RW_CHECK(rw_hertz_cut_scale(qc, &s));
+    const int ny = a->opt.ny;
+    const double as = st->a * s, bs = st->b * s, q = qc / s, dy = 2.0 * bs / ny;
+    double *y = a->cut, *ha = a->cut + a->cap_strip, *pk = a->cut + 2 * a->cap_strip;
+    for (int j = 0; j < ny; j++) {
+        double eta = (j + 0.5) / ny * 2.0 - 1.0, u = sqrt(1.0 - eta * eta);
+        y[j] = eta * bs;
+        ha[j] = as * u;
+        pk[j] = fmin(u, q); /* relative: the solver scales the total to N */
+    }
+    in->a = as;
+    in->b = bs;
+    rw_fastsim_patch pt = {ny, dy, y, ha, pk, NULL, NULL, as, bs};
+    rw_fastsim_result res;
+    RW_CHECK(rw_fastsim_solve_patch(a->ws, in, &pt, &res));
+    a->st.solved++;
+    a->st.cut++;
+    return rw_wearacc_push_grid(a, st, a->ws);
+}
+
 int rw_wearacc_push(void *ctx, const rw_contact_state *st)
 {
     rw_wearacc *a = ctx;
@@ -587,6 +624,11 @@ int rw_wearacc_push(void *ctx, const rw_contact_state *st)
         if (got)
             return push_kp(a, st, &in);
         a->st.kp_fallback++;
+    }
+    if (a->p_cut > 0.0) {
+        double p0 = 1.5 * st->N / (M_PI * st->a * st->b);
+        if (p0 > a->p_cut)
+            return push_cut(a, st, &in, a->p_cut / p0);
     }
     rw_fastsim_result res;
     if (a->opt.tangential == RW_WEARACC_FASTRIP)

@@ -768,10 +768,11 @@ static int run_pass(rw_campaign *cp, const line_pass *pass, double *wall_s, doub
  * over the line, or (shuttle) the return trip and then the way out, each weighted
  * 1/2 (wearacc.h operating cases), so that the sinks hold the wear per metre of
  * the round trip and the rails the wear per vehicle passage. */
-/* How many states of the step the damage sinks solved on Kik-Piotrowski patches. */
+/* How many states of the step the damage sinks solved on Kik-Piotrowski patches or
+ * with the pressure cut. */
 static void log_patches(const rw_campaign *cp)
 {
-    size_t n = 0, kp = 0, fb = 0, win = 0, re = 0;
+    size_t n = 0, kp = 0, fb = 0, win = 0, re = 0, cut = 0;
     for (int w = 0; w < cp->nwheels; w++) {
         rw_wearacc_stats st;
         rw_wearacc_get_stats(cp->acc[w], &st);
@@ -780,7 +781,12 @@ static void log_patches(const rw_campaign *cp)
         fb += st.kp_fallback;
         win += st.kp_window;
         re += st.kp_reused;
+        cut += st.cut;
     }
+    if (cut > 0)
+        rw_log_info("contact: %zu of %zu loaded states with the pressure cut at the hardness", cut, n);
+    if (kp + fb == 0)
+        return;
     rw_log_info("contact: %zu of %zu loaded states on Kik-Piotrowski patches (%zu on an earlier state's gap), "
                 "%zu on Hertz (no patch from the gap), %zu patches at the 40 mm window", kp, n, re, fb, win);
 }
@@ -813,8 +819,7 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, cons
     cp->replaying = 0;
     if (rc < 0)
         return rc;
-    if (cp->c->damage.contact.model == RW_CONTACT_KP)
-        log_patches(cp);
+    log_patches(cp);
     if (pass->replay)
         return rc;
     rw_step_indices_init(&rec->indices);
