@@ -72,12 +72,21 @@ typedef struct wheelset {
     double m, I, ky, kp, f11, f22, b, r0;
 } wheelset;
 
+/* Routh-Hurwitz critical speed of the two-degree-of-freedom body
+ *   m y'' + (a / V) y' - a psi + ky y = 0,   I psi'' + (c / V) psi' + e y + kp psi = 0:
+ * the determinant (m s^2 + a s / V + ky)(I s^2 + c s / V + kp) + a e has a root on the
+ * imaginary axis at V^2 = P R a c / (m I R^2 + P^2 S - P Q R) (test_indices.c derives it). */
+static double hurwitz_body(double m, double I, double ky, double kp, double a, double c, double e)
+{
+    double P = m * c + I * a, Q = m * kp + I * ky, R = a * kp + c * ky, S = ky * kp + a * e;
+    return sqrt(P * R * a * c / (m * I * R * R + P * P * S - P * Q * R));
+}
+
+/* Wickens' wheelset: a = 2 f22, c = 2 f11 b^2, e = 2 f11 b lambda / r0. */
 static double hurwitz(const wheelset *w, double lambda)
 {
-    double a = 2 * w->f22, c = 2 * w->f11 * w->b * w->b, eps = lambda / (w->b * w->r0);
-    double P = w->m * c + w->I * a, Q = w->m * w->kp + w->I * w->ky;
-    double R = a * w->kp + c * w->ky, S = w->ky * w->kp + a * c * eps;
-    return sqrt(P * R * a * c / (w->m * w->I * R * R + P * P * S - P * Q * R));
+    return hurwitz_body(w->m, w->I, w->ky, w->kp, 2 * w->f22, 2 * w->f11 * w->b * w->b,
+                        2 * w->f11 * w->b * lambda / w->r0);
 }
 
 /* amplitude of the describing-function cycle at V (bisection on lambda_e decreasing) */
@@ -201,12 +210,145 @@ static void test_continuation_describing_function(void **state)
     rw_vehicle_free(v);
 }
 
+/* A rigid two-axle bogie (Wickens, Fundamentals of Rail Vehicle Dynamics, 2003, "the
+ * two-axle bogie with rigid frame"; docs/references.md "Wickens"): two wheelsets held at
+ * x = +-a0 in a frame by a primary of 1e9 N/m and 1e9 N m/rad, the frame held to the
+ * ground by ky2, kpsi2.  As one body of mass M = mf + 2 m and yaw inertia
+ * I = If + 2 Iw + 2 m a0^2 its four wheels give
+ *   lateral: 4 f22 (y'/V - psi),  yaw: 4 (f11 b^2 + f22 a0^2) psi'/V + 4 f11 b lambda y / r0
+ * (the wheelsets' lateral forces at +-a0 add a yaw damping 4 f22 a0^2 / V; their
+ * longitudinal creep moments from y +- a0 psi add to 4 f11 b lambda y / r0), the body of
+ * hurwitz_body.  Checks: the library's linear bogie (rw_lin_critical_speed, nws 2) against
+ * that closed form, and the continuation on saturating cones (ys 3 mm, so that the cycle
+ * floor of 1 mm sits near the Hopf point: lambda_e(1 mm) = 0.97 lambda0) against the
+ * closed form at the leading wheelset's describing-function conicity (the rear wheelset
+ * runs at a smaller amplitude: 5 %). */
+#define BOG_YS 3e-3
+static int tanh_cone3(void *ctx, double y, double yaw, rw_wrgeom_state *out)
+{
+    double ye = BOG_YS * tanh(y / BOG_YS);
+    int rc = rw_dyn_cone_lookup(ctx, ye, yaw, out);
+    out->y = y;
+    out->droll_dy *= 1.0 / (cosh(y / BOG_YS) * cosh(y / BOG_YS));
+    return rc;
+}
+
+static double lambda_e3(double A)
+{
+    return lambda_e(A * YS / BOG_YS); /* lambda_e scales with A / ys */
+}
+
+static void test_continuation_rigid_bogie(void **state)
+{
+    (void)state;
+    const double m = 1500, Iw = 700, mf = 2500, If = 1500, a0 = 1.25, b = 0.75, r0 = 0.46;
+    const double ky2 = 1e6, kp2 = 5e6, kp1 = 1e9, ky1 = 1e9;
+    rw_vehicle_body bd[4];
+    memset(bd, 0, sizeof bd);
+    bd[0] = (rw_vehicle_body){.name = "ws1", .type = RW_BODY_WHEELSET, .x = a0, .mass = m, .Iz = Iw, .Iy = 100,
+                              .cg_height = r0, .wheel_radius = r0, .flange_back = 1.360, .contact_spacing = 2 * b};
+    bd[1] = bd[0];
+    bd[1].name = "ws2";
+    bd[1].x = -a0;
+    bd[2] = (rw_vehicle_body){.name = "frame", .type = RW_BODY_BOGIE, .mass = mf, .Iz = If, .Ix = 1000, .Iy = 1000,
+                              .cg_height = r0};
+    bd[3] = (rw_vehicle_body){.name = "ground", .type = RW_BODY_CARBODY, .mass = 1e9, .Iz = 1e12, .cg_height = r0};
+    rw_vehicle_element el[3];
+    memset(el, 0, sizeof el);
+    el[0] = (rw_vehicle_element){.name = "primary1", .body1 = "frame", .body2 = "ws1", .x = a0, .ky = ky1, .krz = kp1};
+    el[1] = (rw_vehicle_element){.name = "primary2", .body1 = "frame", .body2 = "ws2", .x = -a0, .ky = ky1, .krz = kp1};
+    el[2] = (rw_vehicle_element){.name = "secondary", .body1 = "ground", .body2 = "frame", .ky = ky2, .krz = kp2};
+    rw_vehicle_params p;
+    memset(&p, 0, sizeof p);
+    p.name = "rigid two-axle bogie on saturating cones";
+    p.bodies = bd;
+    p.nbodies = 4;
+    p.elements = el;
+    p.nelements = 3;
+    p.rotating_mass = 1.0;
+    rw_vehicle *v = NULL;
+    if (rw_vehicle_new(&v, &p) < 0)
+        fail_msg("%s", rw_error_message());
+    assert_int_equal(v->npairs, 2);
+    for (int k = 0; k < 2; k++)
+        v->pairs[k].load = LOAD;
+    v->cg_height = r0;
+    double f11, f22;
+    assert_int_equal(rw_lin_creep_coefficients(&f11, &f22, LOAD / 2 / cos(atan(LAMBDA0)), r0, 1 / 0.3, 1 / 0.3,
+                                               atan(LAMBDA0), 2.1e11, 0.28),
+                     0);
+    const double M = mf + 2 * m, I = If + 2 * Iw + 2 * m * a0 * a0;
+#define BOGIE_VC(lam) hurwitz_body(M, I, ky2, kp2, 4 * f22, 4 * (f11 * b * b + f22 * a0 * a0), 4 * f11 * b * (lam) / r0)
+    const double V_hopf = BOGIE_VC(LAMBDA0), a_min = 1e-3, V_star = BOGIE_VC(lambda_e3(a_min));
+    /* the library's linear bogie: the rigid closed form within the primary's flexibility */
+    rw_lin_model lm;
+    memset(&lm, 0, sizeof lm);
+    lm.nws = 2;
+    lm.m_ws = m;
+    lm.I_ws = Iw;
+    lm.ky1 = ky1;
+    lm.kpsi1 = kp1;
+    lm.a = a0;
+    lm.m_frame = mf;
+    lm.I_frame = If;
+    lm.ky2 = ky2;
+    lm.kpsi2 = kp2;
+    lm.f11 = f11;
+    lm.f22 = f22;
+    lm.b = b;
+    lm.r0 = r0;
+    lm.lambda = LAMBDA0;
+    double V_lin, f_lin;
+    assert_int_equal(rw_lin_critical_speed(&V_lin, &f_lin, &lm, 5, 500, 1e-3), 0);
+    rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
+    dopt.creep_law = RW_DYN_CREEP_LINEAR;
+    dopt.sample_distance = 0.25;
+    dopt.k_rail = 0;
+    rw_dyn_cone cone = {r0, LAMBDA0, b, 1.0 / 0.3, 1.0 / 0.3};
+    rw_hunting_options o = RW_HUNTING_OPTIONS_INIT;
+    o.dyn = &dopt;
+    o.geometry_fn = tanh_cone3;
+    o.geometry_ctx = &cone;
+    o.v_start = 1.5 * V_hopf;
+    o.v_min = 0.5 * V_hopf;
+    o.v_step = 0.04 * V_star;
+    o.tol = 0.005 * V_star;
+    o.length = 800;
+    o.y0 = 6e-3;
+    o.a_min = a_min;
+    rw_hunting_result *r = malloc(sizeof *r);
+    assert_non_null(r);
+    if (rw_hunting_continuation(r, v, NULL, &o) < 0)
+        fail_msg("%s", rw_error_message());
+    printf("# rigid two-axle bogie (f11 %.3g N, f22 %.3g N): closed-form Hopf %.2f m/s, linear bogie model %.2f m/s "
+           "(%.2f Hz); continuation %.2f m/s (no cycle at %.2f) vs closed form at lambda_e(%.0f mm) %.2f m/s; "
+           "%d runs, %.1f s\n",
+           f11, f22, V_hopf, V_lin, f_lin, r->V, r->v_dead, a_min * 1e3, V_star, r->runs, r->wall_time);
+    for (size_t k = 0; k < r->npoints; k++)
+        printf("#   V %6.2f m/s: leading wheelset %.3f mm %s\n", r->points[k].V, r->points[k].amplitude * 1e3,
+               r->points[k].alive ? "cycle" : "no cycle");
+    assert_close(V_lin, V_hopf, 0.01, 0);
+    /* the hunting frequency near the kinematic one of a rigid bogie (Klingel):
+     * L = 2 pi sqrt(r0 b (1 + a0^2 / b^2) / lambda0), 16.06 m; inertia lowers it a little */
+    const double L_kin = 2 * M_PI * sqrt(r0 * b * (1 + a0 * a0 / (b * b)) / LAMBDA0);
+    printf("# rigid bogie: frequency at the Hopf point %.3f Hz, kinematic V / L %.3f Hz (L %.2f m)\n", f_lin,
+           V_lin / L_kin, L_kin);
+    assert_close(f_lin, V_lin / L_kin, 0.05, 0);
+    assert_true(r->bracketed);
+    assert_close(r->V, V_star, 0.05, 0);
+    assert_true(r->V > 0.99 * V_hopf);
+#undef BOGIE_VC
+    free(r);
+    rw_vehicle_free(v);
+}
+
 int main(void)
 {
     rw_error_init_gsl();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_amplitude),
         cmocka_unit_test(test_continuation_describing_function),
+        cmocka_unit_test(test_continuation_rigid_bogie),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
