@@ -747,10 +747,9 @@ static int run_pass(rw_campaign *cp, const line_pass *pass, double *wall_s, doub
         rc = flush_states(cp);
     if (cp->states_fp) {
         cp->states_fp = NULL;
-        if (rc < 0)
-            rw_atomic_abort(&states);
-        else
-            RW_CHECK(rw_atomic_commit(&states));
+        int fin = rw_atomic_finish(&states, rc); /* rc when rc < 0 */
+        if (rc == 0)
+            RW_CHECK(fin);
     }
     if (rc < 0) {
         if (rc != RW_EINTERRUPT)
