@@ -12,7 +12,10 @@
  * critical speed of the linear wheelset at lambda_e(A) equals V:
  *   Vc(lambda)^2 = P R a c / (m I R^2 + P^2 S - P Q R)   (test_indices.c derives it),
  * so the branch is supercritical (A grows with V from the Hopf point Vc(lambda0))
- * and the lowest speed with a cycle of at least a_min is Vc(lambda_e(a_min)). */
+ * and the lowest speed with a cycle of at least a_min is Vc(lambda_e(a_min)).
+ * The same reference on wheels with a second, flange-like rise of the radius difference
+ * (nested cycles: the retry from the shrunk cycle), and a rigid two-axle bogie against
+ * its closed-form critical speed and kinematic wavelength. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -57,16 +60,22 @@ static int tanh_cone(void *ctx, double y, double yaw, rw_wrgeom_state *out)
     return rc;
 }
 
-static double lambda_e(double A)
+/* Describing-function conicity of a half rolling-radius difference g at amplitude A:
+ * (1 / (pi A)) int_0^2pi g(A sin t) sin t dt. */
+static double describing(double (*g)(double), double A)
 {
     const int n = 4000;
     double s = 0;
     for (int i = 0; i < n; i++) {
         double t = 2 * M_PI * (i + 0.5) / n;
-        s += tanh(A * sin(t) / YS) * sin(t);
+        s += g(A * sin(t)) * sin(t);
     }
-    return LAMBDA0 * YS / (M_PI * A) * s * (2 * M_PI / n);
+    return s * (2 * M_PI / n) / (M_PI * A);
 }
+
+static double g_tanh(double y) { return LAMBDA0 * YS * tanh(y / YS); }
+
+static double lambda_e(double A) { return describing(g_tanh, A); }
 
 typedef struct wheelset {
     double m, I, ky, kp, f11, f22, b, r0;
@@ -103,6 +112,16 @@ static double cycle_amplitude(const wheelset *w, double V)
     return sqrt(lo * hi);
 }
 
+/* Wickens' wheelset with its Kalker coefficients on the cone of LAMBDA0 */
+static wheelset wickens(void)
+{
+    wheelset w = {1500, 700, 1e6, 1e6, 0, 0, 0.75, 0.46};
+    assert_int_equal(rw_lin_creep_coefficients(&w.f11, &w.f22, LOAD / 2 / cos(atan(LAMBDA0)), 0.46, 1 / 0.3,
+                                               1 / 0.3, atan(LAMBDA0), 2.1e11, 0.28),
+                     0);
+    return w;
+}
+
 static rw_vehicle *suspended(void)
 {
     rw_vehicle_body b[2];
@@ -132,15 +151,45 @@ static rw_vehicle *suspended(void)
     return v;
 }
 
+/* The continuation of a vehicle on the cone geometry c->fn (hunting.h): linear creep,
+ * 0.25 m samples, rigid rails, from a cycle of y0 at v_start down in steps of v_step,
+ * bisection to tol.  The result is allocated: free it. */
+typedef struct cont_setup {
+    rw_dyn_geometry_fn fn;
+    void *ctx;
+    double v_start, v_min, v_step, tol, length, y0, a_min;
+} cont_setup;
+
+static rw_hunting_result *continuation(const rw_vehicle *v, const cont_setup *c)
+{
+    rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
+    dopt.creep_law = RW_DYN_CREEP_LINEAR;
+    dopt.sample_distance = 0.25;
+    dopt.k_rail = 0;
+    rw_hunting_options o = RW_HUNTING_OPTIONS_INIT;
+    o.dyn = &dopt;
+    o.geometry_fn = c->fn;
+    o.geometry_ctx = c->ctx;
+    o.v_start = c->v_start;
+    o.v_min = c->v_min;
+    o.v_step = c->v_step;
+    o.tol = c->tol;
+    o.length = c->length;
+    o.y0 = c->y0;
+    o.a_min = c->a_min;
+    rw_hunting_result *r = malloc(sizeof *r);
+    assert_non_null(r);
+    if (rw_hunting_continuation(r, v, NULL, &o) < 0)
+        fail_msg("%s", rw_error_message());
+    return r;
+}
+
 static void test_continuation_describing_function(void **state)
 {
     (void)state;
     rw_vehicle *v = suspended();
     rw_dyn_cone cone = {0.46, LAMBDA0, 0.75, 1.0 / 0.3, 1.0 / 0.3};
-    wheelset w = {1500, 700, 1e6, 1e6, 0, 0, 0.75, 0.46};
-    assert_int_equal(rw_lin_creep_coefficients(&w.f11, &w.f22, LOAD / 2 / cos(atan(LAMBDA0)), 0.46, 1 / 0.3,
-                                               1 / 0.3, atan(LAMBDA0), 2.1e11, 0.28),
-                     0);
+    const wheelset w = wickens();
     const double a_min = 1e-3;
     const double V_hopf = hurwitz(&w, LAMBDA0), V_star = hurwitz(&w, lambda_e(a_min));
     /* the linear model of the library at lambda0: the Hopf point */
@@ -160,25 +209,10 @@ static void test_continuation_describing_function(void **state)
     assert_int_equal(rw_lin_critical_speed(&V_lin, &f_lin, &m, 5, 500, 1e-3), 0);
     assert_close(V_lin, V_hopf, 1e-3, 0);
 
-    rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
-    dopt.creep_law = RW_DYN_CREEP_LINEAR;
-    dopt.sample_distance = 0.25;
-    dopt.k_rail = 0;
-    rw_hunting_options o = RW_HUNTING_OPTIONS_INIT;
-    o.dyn = &dopt;
-    o.geometry_fn = tanh_cone;
-    o.geometry_ctx = &cone;
-    o.v_start = hurwitz(&w, lambda_e(4e-3)); /* on the 4 mm cycle */
-    o.v_min = 0.5 * V_hopf;
-    o.v_step = 0.04 * V_star;
-    o.tol = 0.005 * V_star;
-    o.length = 800;
-    o.y0 = 4e-3;
-    o.a_min = a_min;
-    rw_hunting_result *r = malloc(sizeof *r);
-    assert_non_null(r);
-    if (rw_hunting_continuation(r, v, NULL, &o) < 0)
-        fail_msg("%s", rw_error_message());
+    /* from the 4 mm cycle */
+    const cont_setup cs = {tanh_cone, &cone, hurwitz(&w, lambda_e(4e-3)), 0.5 * V_hopf, 0.04 * V_star,
+                           0.005 * V_star, 800, 4e-3, a_min};
+    rw_hunting_result *r = continuation(v, &cs);
     printf("# saturating cones (lambda0 %.2f, ys %.1f mm): Hopf %.2f m/s (eigenvalues %.2f); continuation "
            "critical speed %.2f m/s (no cycle at %.2f) vs describing function %.2f m/s at A = %.1f mm; "
            "%d runs, %.1f s\n",
@@ -205,7 +239,80 @@ static void test_continuation_describing_function(void **state)
     /* the lowest speed with a cycle >= a_min; the linear speed bounds it from below */
     assert_close(r->V, V_star, 0.05, 0);
     assert_true(r->V > V_lin);
-    assert_true(r->V - r->v_dead <= o.tol + 1e-9);
+    assert_true(r->V - r->v_dead <= cs.tol + 1e-9);
+    free(r);
+    rw_vehicle_free(v);
+}
+
+/* Nested cycles: Wickens' wheelset on wheels whose rolling-radius difference has a
+ * second rise (a flange-like bump) beyond |y| = C2,
+ *   dr(y) / 2 = g(y) = lambda0 ys tanh(y / ys) + sgn(y) L2 S2 [tanh((|y| - C2) / S2) + tanh(C2 / S2)].
+ * Its describing-function conicity falls from lambda0 (the small supercritical branch),
+ * rises again past A1 ~ 3 mm and falls once more past A2 ~ 5.5 mm: by
+ * Vc(lambda_e(A)) = V a small stable cycle, an unstable one and a large stable one share
+ * the speeds between the large cycle's fold Vc(lambda_e(A2)) and the small one's
+ * Vc(lambda_e(A1)).  Followed down from a large cycle the continuation loses it at the fold
+ * and must land on the small cycle, which lives down to Vc(lambda_e(a_min)).  Runs of
+ * 450 m end before the fall from the large cycle onto the small one has settled, so the
+ * plain run there is judged dead and the retry from 0.7 x the large cycle's state has to
+ * find the small cycle (with 800 m runs the plain run settles on it by itself). */
+#define L2 0.2
+#define C2 4e-3
+#define S2 1.5e-3
+static double g_bump(double y)
+{
+    double u = fabs(y), sg = y >= 0 ? 1.0 : -1.0;
+    return LAMBDA0 * YS * tanh(y / YS) + sg * L2 * S2 * (tanh((u - C2) / S2) + tanh(C2 / S2));
+}
+
+static int bump_cone(void *ctx, double y, double yaw, rw_wrgeom_state *out)
+{
+    double ye = g_bump(y) / LAMBDA0; /* the cone's dr = 2 lambda0 ye = 2 g */
+    int rc = rw_dyn_cone_lookup(ctx, ye, yaw, out);
+    double sy = 1.0 / cosh(y / YS), s2 = 1.0 / cosh((fabs(y) - C2) / S2);
+    out->y = y;
+    out->droll_dy *= (LAMBDA0 * sy * sy + L2 * s2 * s2) / LAMBDA0;
+    return rc;
+}
+
+static double lambda_e_bump(double A) { return describing(g_bump, A); }
+
+static void test_continuation_nested_cycles(void **state)
+{
+    (void)state;
+    rw_vehicle *v = suspended();
+    rw_dyn_cone cone = {0.46, LAMBDA0, 0.75, 1.0 / 0.3, 1.0 / 0.3};
+    const wheelset w = wickens();
+    /* the describing-function branch: its turning points */
+    double v_fold_large = INFINITY, v_top_small = 0, a_fold = 0;
+    for (double A = 0.5e-3; A < 12e-3; A += 0.05e-3) {
+        double V = hurwitz(&w, lambda_e_bump(A));
+        if (A < 3.5e-3 && V > v_top_small)
+            v_top_small = V;
+        if (A > 3.5e-3 && A < 9e-3 && V < v_fold_large) {
+            v_fold_large = V;
+            a_fold = A;
+        }
+    }
+    const double a_min = 1e-3, V_star = hurwitz(&w, lambda_e_bump(a_min));
+    /* from the 10 mm cycle */
+    const cont_setup cs = {bump_cone, &cone, hurwitz(&w, lambda_e_bump(10e-3)), 0.5 * V_star, 0.03 * V_star,
+                           0.005 * V_star, 450, 10e-3, a_min};
+    rw_hunting_result *r = continuation(v, &cs);
+    printf("# nested cycles: large cycle's fold %.2f m/s at %.1f mm, small branch up to %.2f m/s; continuation "
+           "%.2f m/s (no cycle at %.2f) vs describing function %.2f m/s at %.0f mm; %d runs\n",
+           v_fold_large, a_fold * 1e3, v_top_small, r->V, r->v_dead, V_star, a_min * 1e3, r->runs);
+    int saved = 0;
+    for (size_t k = 0; k < r->npoints; k++) {
+        const rw_hunting_point *p = &r->points[k];
+        printf("#   V %6.2f m/s: A %.3f mm %s%s\n", p->V, p->amplitude * 1e3, p->alive ? "cycle" : "no cycle",
+               p->restart ? " (retry)" : "");
+        saved += p->restart && p->alive;
+    }
+    assert_true(v_fold_large > V_star && v_fold_large < v_top_small); /* the reference has nested cycles */
+    assert_true(r->bracketed);
+    assert_close(r->V, V_star, 0.05, 0);
+    assert_true(saved > 0);
     free(r);
     rw_vehicle_free(v);
 }
@@ -300,26 +407,10 @@ static void test_continuation_rigid_bogie(void **state)
     lm.lambda = LAMBDA0;
     double V_lin, f_lin;
     assert_int_equal(rw_lin_critical_speed(&V_lin, &f_lin, &lm, 5, 500, 1e-3), 0);
-    rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
-    dopt.creep_law = RW_DYN_CREEP_LINEAR;
-    dopt.sample_distance = 0.25;
-    dopt.k_rail = 0;
     rw_dyn_cone cone = {r0, LAMBDA0, b, 1.0 / 0.3, 1.0 / 0.3};
-    rw_hunting_options o = RW_HUNTING_OPTIONS_INIT;
-    o.dyn = &dopt;
-    o.geometry_fn = tanh_cone3;
-    o.geometry_ctx = &cone;
-    o.v_start = 1.5 * V_hopf;
-    o.v_min = 0.5 * V_hopf;
-    o.v_step = 0.04 * V_star;
-    o.tol = 0.005 * V_star;
-    o.length = 800;
-    o.y0 = 6e-3;
-    o.a_min = a_min;
-    rw_hunting_result *r = malloc(sizeof *r);
-    assert_non_null(r);
-    if (rw_hunting_continuation(r, v, NULL, &o) < 0)
-        fail_msg("%s", rw_error_message());
+    const cont_setup cs = {tanh_cone3, &cone, 1.5 * V_hopf, 0.5 * V_hopf, 0.04 * V_star, 0.005 * V_star, 800, 6e-3,
+                           a_min};
+    rw_hunting_result *r = continuation(v, &cs);
     printf("# rigid two-axle bogie (f11 %.3g N, f22 %.3g N): closed-form Hopf %.2f m/s, linear bogie model %.2f m/s "
            "(%.2f Hz); continuation %.2f m/s (no cycle at %.2f) vs closed form at lambda_e(%.0f mm) %.2f m/s; "
            "%d runs, %.1f s\n",
@@ -349,6 +440,7 @@ int main(void)
         cmocka_unit_test(test_amplitude),
         cmocka_unit_test(test_continuation_describing_function),
         cmocka_unit_test(test_continuation_rigid_bogie),
+        cmocka_unit_test(test_continuation_nested_cycles),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
