@@ -242,13 +242,18 @@ static int alloc_tasks(rw_sweep *s, size_t n)
     return 0;
 }
 
-/* Whether the key k of pair p of a mapping stands already in a pair before it. */
-static int key_before(const sw_ctx *c, const yaml_node_pair_t *start, const yaml_node_pair_t *p,
-                      const yaml_node_t *k)
+/* The key k of pair p of the mapping whose pairs begin at start: a key path, and not
+ * one of the pairs before it; `what` names the mapping in the message. */
+static int check_pair_key(const sw_ctx *c, const yaml_node_pair_t *start, const yaml_node_pair_t *p,
+                          const yaml_node_t *k, const char *what)
 {
+    RW_CHECK(check_key(c, k));
     for (const yaml_node_pair_t *q = start; q < p; q++)
-        if (strcmp(scalar(yaml_document_get_node(c->doc, q->key)), scalar(k)) == 0)
-            return 1;
+        if (strcmp(scalar(yaml_document_get_node(c->doc, q->key)), scalar(k)) == 0) {
+            char loc[SW_WHERE_MAX];
+            where(c, k, loc, sizeof loc);
+            return RW_ERROR(RW_EINPUT, "%s: %s: key '%s' is given twice", loc, what, scalar(k));
+        }
     return 0;
 }
 
@@ -279,11 +284,7 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         const yaml_node_pair_t *p = &g->data.mapping.pairs.start[i];
         const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
         const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
-        RW_CHECK(check_key(c, k));
-        if (key_before(c, g->data.mapping.pairs.start, p, k)) {
-            where(c, k, loc, sizeof loc);
-            return RW_ERROR(RW_EINPUT, "%s: grid: key '%s' is given twice", loc, scalar(k));
-        }
+        RW_CHECK(check_pair_key(c, g->data.mapping.pairs.start, p, k, "grid"));
         where(c, v, loc, sizeof loc);
         if (v->type != YAML_SEQUENCE_NODE)
             return RW_ERROR(RW_EINPUT, "%s: grid: %s: expected a list of values like [0.3, 0.4], got %s", loc,
@@ -345,14 +346,12 @@ static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
         if (m->type != YAML_MAPPING_NODE)
             return RW_ERROR(RW_EINPUT, "%s: tasks[%zu]: expected a mapping {key.path: value, ...}, got %s", loc, t,
                             node_kind(m));
+        char what[32];
+        snprintf(what, sizeof what, "tasks[%zu]", t);
         for (yaml_node_pair_t *p = m->data.mapping.pairs.start; p < m->data.mapping.pairs.top; p++) {
             const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
             const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
-            RW_CHECK(check_key(c, k));
-            if (key_before(c, m->data.mapping.pairs.start, p, k)) {
-                where(c, k, loc, sizeof loc);
-                return RW_ERROR(RW_EINPUT, "%s: tasks[%zu]: key '%s' is given twice", loc, t, scalar(k));
-            }
+            RW_CHECK(check_pair_key(c, m->data.mapping.pairs.start, p, k, what));
             sbuf b = {0};
             char vloc[SW_WHERE_MAX];
             int rc = value_text(c, v, &b, vloc);
