@@ -451,6 +451,21 @@ static int check_grid(int nx, int ny, const double *x, const double *y)
     return 0;
 }
 
+/* A new item on the grid of nx x ny points (x, y), the coordinates copied. */
+static int grid_item(rw_chart_axes *ax, item **out, int kind, int nx, int ny, const double *x, const double *y)
+{
+    item *it;
+    RW_CHECK(new_item(ax, &it, kind, NULL));
+    it->nx = nx;
+    it->ny = ny;
+    it->x = dup_d(nx, x);
+    it->y = dup_d(ny, y);
+    if (!it->x || !it->y)
+        return undo_item(ax);
+    *out = it;
+    return 0;
+}
+
 int rw_chart_heatmap(rw_chart_axes *ax, int nx, int ny, const double *x, const double *y, const double *v,
                      int cmap, double vmin, double vmax)
 {
@@ -472,16 +487,12 @@ int rw_chart_heatmap(rw_chart_axes *ax, int nx, int ny, const double *x, const d
         }
     }
     item *it;
-    RW_CHECK(new_item(ax, &it, IT_HEAT, NULL));
-    it->nx = nx;
-    it->ny = ny;
+    RW_CHECK(grid_item(ax, &it, IT_HEAT, nx, ny, x, y));
     it->cmap = cmap;
     it->vmin = vmin;
     it->vmax = vmax;
-    it->x = dup_d(nx, x);
-    it->y = dup_d(ny, y);
     it->v = dup_d(nx * ny, v);
-    if (!it->x || !it->y || !it->v)
+    if (!it->v)
         return undo_item(ax);
     return 0;
 }
@@ -493,13 +504,9 @@ int rw_chart_heatmap_rgba(rw_chart_axes *ax, int nx, int ny, const double *x, co
     if (!colors)
         return RW_ERROR(RW_EINPUT, "heat map without colours");
     item *it;
-    RW_CHECK(new_item(ax, &it, IT_HEATRGBA, NULL));
-    it->nx = nx;
-    it->ny = ny;
-    it->x = dup_d(nx, x);
-    it->y = dup_d(ny, y);
+    RW_CHECK(grid_item(ax, &it, IT_HEATRGBA, nx, ny, x, y));
     it->rgba = malloc(sizeof *it->rgba * (size_t)nx * (size_t)ny);
-    if (!it->x || !it->y || !it->rgba)
+    if (!it->rgba)
         return undo_item(ax);
     memcpy(it->rgba, colors, sizeof *it->rgba * (size_t)nx * (size_t)ny);
     return 0;
