@@ -121,6 +121,19 @@ static const struct { double fc, r, sc, sgn; } S1002_ARC[8] = {
     [7] = {9.519259302, 20.5, -49.5, 1.0},
 };
 
+/* p(S) = sum c[k] S^k, k = 0 .. deg, and p'(S) by Horner's scheme. */
+static void poly_eval(const double *c, int deg, double S, double *p, double *dp)
+{
+    double f = 0.0, d = 0.0;
+    for (int k = deg; k >= 0; k--) {
+        f = f * S + c[k];
+        if (k > 0)
+            d = d * S + (double)k * c[k];
+    }
+    *p = f;
+    *dp = d;
+}
+
 static void s1002_F(int sec, double S, double *F, double *dF)
 {
     switch (sec) {
@@ -132,26 +145,15 @@ static void s1002_F(int sec, double S, double *F, double *dF)
         static const double c[9] = {0.0,           -3.358537058e-02, 1.565681624e-03,
                                     -2.810427944e-05, 5.844240864e-08, -1.562379023e-08,
                                     5.309217349e-15, -5.957839843e-12, 2.646656573e-13};
-        double f = 0.0, d = 0.0;
-        for (int k = 8; k >= 0; k--) {
-            f = f * S + c[k];
-            if (k > 0)
-                d = d * S + (double)k * c[k];
-        }
-        *F = f;
-        *dF = d;
+        poly_eval(c, 8, S, F, dF);
         return;
     }
     case 2: { /* C: flange root polynomial, F = -(sum) */
         static const double c[8] = {4.320221063e+03, 1.038384026e+03, 1.065501873e+02,
                                     6.051367875,     2.054332446e-01, 4.169739389e-03,
                                     4.687195829e-05, 2.252755540e-07};
-        double f = 0.0, d = 0.0;
-        for (int k = 7; k >= 0; k--) {
-            f = f * S + c[k];
-            if (k > 0)
-                d = d * S + (double)k * c[k];
-        }
+        double f, d;
+        poly_eval(c, 7, S, &f, &d);
         *F = -f;
         *dF = -d;
         return;
