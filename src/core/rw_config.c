@@ -257,56 +257,65 @@ static void enum_hint(const rw_cfg_key *k, const char *word, char *buf, size_t n
         snprintf(buf + used, n - used, "; did you mean '%s'?", c);
 }
 
-static int loc_record(cfg_ctx *ctx, const char *kpath, const char *loc)
+/* The entry of key path kpath among the n of v; n when there is none. */
+static size_t loc_index(const cfg_loc *v, size_t n, const char *kpath)
 {
-    for (size_t i = 0; i < ctx->nlocs; i++) {
-        if (strcmp(ctx->locs[i].path, kpath) == 0) {
-            char *l = dup_s(loc);
-            if (!l)
-                return RW_ERROR(RW_ENOMEM, "out of memory");
-            free(ctx->locs[i].loc);
-            ctx->locs[i].loc = l;
-            return 0;
-        }
-    }
-    RW_CHECK(RW_VEC_RESERVE(ctx->locs, ctx->caplocs, ctx->nlocs + 1, 32));
-    char *a = dup_s(kpath), *b = dup_s(loc);
+    size_t i = 0;
+    while (i < n && strcmp(v[i].path, kpath) != 0)
+        i++;
+    return i;
+}
+
+/* Append (kpath, text) to the array *v of *n entries and capacity *cap. */
+static int loc_append(cfg_loc **v, size_t *n, size_t *cap, size_t first, const char *kpath, const char *text)
+{
+    RW_CHECK(rw_vec_reserve(v, cap, *n + 1, sizeof **v, first));
+    char *a = dup_s(kpath), *b = dup_s(text);
     if (!a || !b) {
         free(a);
         free(b);
         return RW_ERROR(RW_ENOMEM, "out of memory");
     }
-    ctx->locs[ctx->nlocs].path = a;
-    ctx->locs[ctx->nlocs].loc = b;
-    ctx->nlocs++;
+    (*v)[*n].path = a;
+    (*v)[*n].loc = b;
+    (*n)++;
+    return 0;
+}
+
+static void locs_free(cfg_loc *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        free(v[i].path);
+        free(v[i].loc);
+    }
+    free(v);
+}
+
+static int loc_record(cfg_ctx *ctx, const char *kpath, const char *loc)
+{
+    size_t i = loc_index(ctx->locs, ctx->nlocs, kpath);
+    if (i == ctx->nlocs)
+        return loc_append(&ctx->locs, &ctx->nlocs, &ctx->caplocs, 32, kpath, loc);
+    char *l = dup_s(loc);
+    if (!l)
+        return RW_ERROR(RW_ENOMEM, "out of memory");
+    free(ctx->locs[i].loc);
+    ctx->locs[i].loc = l;
     return 0;
 }
 
 static const char *loc_find(const cfg_ctx *ctx, const char *kpath)
 {
-    for (size_t i = 0; i < ctx->nlocs; i++)
-        if (strcmp(ctx->locs[i].path, kpath) == 0)
-            return ctx->locs[i].loc;
-    return NULL;
+    size_t i = loc_index(ctx->locs, ctx->nlocs, kpath);
+    return i < ctx->nlocs ? ctx->locs[i].loc : NULL;
 }
 
 /* A required key not given: reported after the overrides, which may still set it. */
 static int missing_add(cfg_ctx *ctx, const char *kpath, const char *msg)
 {
-    for (size_t i = 0; i < ctx->nmissing; i++)
-        if (strcmp(ctx->missing[i].path, kpath) == 0)
-            return 0;
-    RW_CHECK(RW_VEC_RESERVE(ctx->missing, ctx->capmissing, ctx->nmissing + 1, 16));
-    char *a = dup_s(kpath), *b = dup_s(msg);
-    if (!a || !b) {
-        free(a);
-        free(b);
-        return RW_ERROR(RW_ENOMEM, "out of memory");
-    }
-    ctx->missing[ctx->nmissing].path = a;
-    ctx->missing[ctx->nmissing].loc = b;
-    ctx->nmissing++;
-    return 0;
+    if (loc_index(ctx->missing, ctx->nmissing, kpath) < ctx->nmissing)
+        return 0;
+    return loc_append(&ctx->missing, &ctx->nmissing, &ctx->capmissing, 16, kpath, msg);
 }
 
 /* Forget missing keys at `kpath` (prefix = 1: also everything below it). */
@@ -329,16 +338,8 @@ static void missing_remove(cfg_ctx *ctx, const char *kpath, int prefix)
 
 static void ctx_release(cfg_ctx *ctx)
 {
-    for (size_t i = 0; i < ctx->nmissing; i++) {
-        free(ctx->missing[i].path);
-        free(ctx->missing[i].loc);
-    }
-    free(ctx->missing);
-    for (size_t i = 0; i < ctx->nlocs; i++) {
-        free(ctx->locs[i].path);
-        free(ctx->locs[i].loc);
-    }
-    free(ctx->locs);
+    locs_free(ctx->missing, ctx->nmissing);
+    locs_free(ctx->locs, ctx->nlocs);
     for (size_t i = 0; i < ctx->nstack; i++) {
         free(ctx->stack[i]);
         free(ctx->stack_names[i]);
