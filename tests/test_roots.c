@@ -163,6 +163,18 @@ static void test_min_in(void **state)
     rw_error_clear();
 }
 
+static void test_index_of_min(void **state)
+{
+    (void)state;
+    const double v[] = {3.0, 1.0, 2.0, 1.0, NAN};
+    assert_int_equal(rw_index_of_min(v, 5), 1); /* the first of the two equal minima */
+    assert_int_equal(rw_index_of_min(v, 1), 0);
+    assert_int_equal(rw_index_of_min(v, 0), 0);
+    const double w[] = {NAN, 2.0, -1.0};
+    assert_int_equal(rw_index_of_min(w, 3), 0); /* nothing is smaller than a leading NaN */
+    assert_int_equal(rw_index_of_min(w + 1, 2), 1);
+}
+
 int main(void)
 {
     rw_error_init_gsl();
@@ -173,6 +185,7 @@ int main(void)
         cmocka_unit_test(test_illinois_outcomes),
         cmocka_unit_test(test_min),
         cmocka_unit_test(test_min_in),
+        cmocka_unit_test(test_index_of_min),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

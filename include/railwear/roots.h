@@ -6,6 +6,7 @@
 #define RAILWEAR_ROOTS_H
 
 #include <math.h>
+#include <stddef.h>
 
 /* f at x into *fx; 0 or a negative RW_E* code. */
 typedef int (*rw_fn1)(void *ctx, double x, double *fx);
@@ -37,6 +38,10 @@ int rw_min_brent(rw_fn1 f, void *ctx, const double x[3], const double fx[3], con
  * is the error of f. */
 int rw_min_brent_in(rw_fn1 f, void *ctx, double a, double x, double fx, double b, const rw_bracket_tol *tol,
                     double *xmin, double *fmin);
+
+/* Index of the smallest of v[0 .. n-1], the first one when several are equal; 0 when
+ * n is 0.  A NaN is never smaller than anything (so a NaN in v[0] stays the answer). */
+size_t rw_index_of_min(const double *v, size_t n);
 
 /* Illinois method (modified regula falsi; Dowell & Jarratt 1971, docs/references.md)
  * on a bracket [a, b] with fa, fb of opposite signs (else RW_BRACKET_NONE, f not

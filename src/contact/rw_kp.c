@@ -8,6 +8,7 @@
 
 #include "railwear/error.h"
 #include "railwear/hertz.h"
+#include "railwear/roots.h"
 
 static const char *const model_names[] = {"hertz", "kik_piotrowski", NULL};
 static const char *const rule_names[] = {"fixed", "hertz_ratio", NULL};
@@ -143,15 +144,6 @@ static double region_edge(const rw_kp_gap *g, size_t k0, int dir, double e, doub
     }
 }
 
-static size_t gap_minimum(const rw_kp_gap *g)
-{
-    size_t k0 = 0;
-    for (size_t k = 1; k < g->n; k++)
-        if (g->f[k] < g->f[k0])
-            k0 = k;
-    return k0;
-}
-
 static int check_gap(const rw_kp_gap *g, int ny)
 {
     if (!g || g->n < 1 || !g->u || !g->f || !g->R || !g->delta || !g->s_wheel || !g->s_rail || !g->dRds)
@@ -223,7 +215,7 @@ static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double 
         return RW_ERROR(RW_EINPUT, "Kik-Piotrowski: approach %g m, E* %g Pa, eps %g out of range", delta0, Estar,
                         o.reduction);
     out->hit_window = 0;
-    size_t k0 = gap_minimum(gap);
+    size_t k0 = rw_index_of_min(gap->f, gap->n);
     if (gap->n < 2) {
         empty_patch(out, delta0);
         return 0;

@@ -120,3 +120,13 @@ int rw_min_brent_in(rw_fn1 f, void *ctx, double a, double x, double fx, double b
         return RW_BRACKET_NONE;
     return rw_min_brent(f, ctx, xs, fs, tol, xmin, fmin);
 }
+
+/* One linear scan; the strict < keeps the first of equal values. */
+size_t rw_index_of_min(const double *v, size_t n)
+{
+    size_t k0 = 0;
+    for (size_t k = 1; k < n; k++)
+        if (v[k] < v[k0])
+            k0 = k;
+    return k0;
+}

@@ -1074,13 +1074,10 @@ static void named_uncertainty(rw_diagnose_result *out, const gsl_matrix *cov, si
     }
 }
 
+/* The point of the smallest RSS so far. */
 static int best_point(const cand_work *w)
 {
-    int b = 0;
-    for (int i = 1; i < w->npts; i++)
-        if (w->rss[i] < w->rss[b])
-            b = i;
-    return b;
+    return (int)rw_index_of_min(w->rss, (size_t)w->npts);
 }
 
 /* Vertex of the parabola through three points; ok = 0 when it is not convex. */
