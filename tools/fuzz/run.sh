@@ -6,6 +6,7 @@
 #
 # Usage: tools/fuzz/run.sh [--build-only] [SECONDS] [HARNESS...]
 #   SECONDS  per harness (default $RW_FUZZ_TIME or 60); HARNESS: config profile csv irrmeas linegeo.
+#   RW_FUZZ_JOBS harnesses run at once (default: the number of cores).
 # Corpora: tests/fuzz/corpus/<name>/ holds the seeds (copied here from config/,
 # data/ and tests/fixtures/ when missing) and the regression inputs of past
 # findings; new inputs found during a run go to build-fuzz/corpus/<name>/.
@@ -73,18 +74,33 @@ status=0
 # The profile harness writes its inputs below TMPDIR: keep them in the build tree.
 export TMPDIR="$PWD/$B/tmp"
 rm -rf "$TMPDIR"; mkdir -p "$TMPDIR"
-for n in "${names[@]}"; do
+# One harness: its log, and its exit status in $B/fuzz/fuzz_NAME.rc.
+run_one() { # run_one NAME
+    local n=$1 rc=0
     mkdir -p $B/corpus/$n
-    echo "fuzz: $n for ${secs} s"
-    log=$B/fuzz/fuzz_$n.log
     ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
         $B/fuzz/fuzz_$n $B/corpus/$n tests/fuzz/corpus/$n -max_total_time="$secs" -timeout=10 \
         -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1 \
-        -artifact_prefix=$B/artifacts/$n- >"$log" 2>&1
-    rc=$?
+        -artifact_prefix=$B/artifacts/$n- >$B/fuzz/fuzz_$n.log 2>&1 || rc=$?
+    echo $rc >$B/fuzz/fuzz_$n.rc
+}
+# The harnesses are single-threaded: as many at once as there are cores
+# (RW_FUZZ_JOBS to change it), each for its full time.
+jobs_max=${RW_FUZZ_JOBS:-$(nproc 2>/dev/null || echo 1)}
+running=0
+for n in "${names[@]}"; do
+    if [ "$running" -ge "$jobs_max" ]; then wait -n; running=$((running - 1)); fi
+    echo "fuzz: $n for ${secs} s"
+    run_one "$n" &
+    running=$((running + 1))
+done
+wait
+for n in "${names[@]}"; do
+    log=$B/fuzz/fuzz_$n.log
+    rc=$(cat $B/fuzz/fuzz_$n.rc 2>/dev/null || echo 1)
     grep -E '^stat::number_of_executed_units|^stat::peak_rss_mb' "$log" | sed "s/^/fuzz: $n: /"
     grep -Eo 'cov: [0-9]+ ft: [0-9]+ corp: [0-9]+/[^ ]+' "$log" | tail -1 | sed "s/^/fuzz: $n: /"
-    if [ $rc -ne 0 ]; then
+    if [ "$rc" -ne 0 ]; then
         status=1
         echo "fuzz: $n FAILED (exit $rc); see $log"
         grep -E 'ERROR|SUMMARY|runtime error|Test unit written' "$log" | head -10
