@@ -20,6 +20,14 @@ rail:
 damage:
   nx: 10
   ny: 10
+  pressure_cut: none      # the elastic pressure: with the cut at the hardness (the default)
+                          # traction_braking hidden at 2.2 changes this case's quantities by
+                          # 2.4 um RMS (4.9 um elastic), below the 5 um noise, so none is
+                          # named; and the pair hardness_ratio 1.3 + flange_lubrication 0.2,
+                          # both fitted within 0.3 %, gets tread_brake_heating as a third
+                          # effect at its configuration value (AICc drop 38.6), because the
+                          # joint fit of the two stops at a gap of 1.2x the noise: the
+                          # response is not smooth enough (docs/diagnose.md)
 
 update:
   sigma: 1.0
