@@ -2,6 +2,7 @@
 #include "rw_test_support.h"
 
 #include <fcntl.h>
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -74,6 +75,21 @@ static void progress_batch(void)
     rw_progress_end(&p);
 }
 
+/* the caller's remaining time instead of the rate's: 2 h 05 min, whatever the rate says */
+static void progress_caller_eta(void)
+{
+    rw_progress p;
+    rw_progress_begin_unit(&p, "campaign", 25, "runs");
+    p.t_start -= 100;
+    rw_progress_set_eta(&p, 7500.0);
+    p.t_last -= 6;
+    rw_progress_update(&p, 5); /* the rate alone would say 400 s */
+    rw_progress_set_eta(&p, NAN);
+    p.t_last -= 6;
+    rw_progress_update(&p, 5); /* back to the rate */
+    rw_progress_end(&p);
+}
+
 static void progress_short(void)
 {
     rw_progress p;
@@ -100,6 +116,9 @@ static void test_progress_plain_lines(void **state)
     /* stderr is a file here, so plain lines, one per period and one at the end */
     assert_non_null(strstr(captured, "wheel step 1: 50.0% (100 of 200 km), 0.1 km/s, ETA 16m40s\n"));
     assert_non_null(strstr(captured, "wheel step 1: 50.0% (100 of 200 km), 0.1 km/s, took 16m40s\n"));
+    capture(progress_caller_eta);
+    assert_non_null(strstr(captured, "campaign: 20.0% (5 of 25 runs), 0.05 runs/s, ETA 2h05m\n"));
+    assert_non_null(strstr(captured, "campaign: 20.0% (5 of 25 runs), 0.05 runs/s, ETA 6m40s\n"));
     capture(progress_short);
     assert_string_equal(captured, ""); /* a job shorter than one period stays silent */
     capture(progress_quiet);

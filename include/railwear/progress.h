@@ -18,6 +18,7 @@ typedef struct rw_progress {
     int tty;           /* stderr is a terminal */
     int active;        /* begun and not ended */
     int drawn;         /* a bar is on screen (tty mode) */
+    double eta_s, eta_t; /* the caller's remaining time (NAN: from the rate) and when given */
 } rw_progress;
 
 /* Process-wide quiet switch (--quiet). */
@@ -27,6 +28,10 @@ void rw_progress_begin(rw_progress *p, const char *label, double total);
 /* Same, with a unit for the rate line ("km", "steps"). */
 void rw_progress_begin_unit(rw_progress *p, const char *label, double total, const char *unit);
 void rw_progress_update(rw_progress *p, double done);
+/* The remaining time, in seconds, as the caller estimates it (e.g. from what the
+ * finished parts cost, railwear/eta.h): shown as the ETA, counted down until the
+ * next call, instead of (total - done) / rate.  NAN goes back to the rate. */
+void rw_progress_set_eta(rw_progress *p, double remaining_s);
 void rw_progress_end(rw_progress *p);
 
 /* Erase a bar drawn on the terminal so that a log line starts on a clean line

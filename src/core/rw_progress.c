@@ -56,7 +56,9 @@ static void render(const rw_progress *p, double now, int final)
     double rate = el > 0 ? p->done / el : 0;
     char eta[32], elapsed[32];
     fmt_duration(elapsed, sizeof elapsed, el);
-    if (p->total > 0 && rate > 0)
+    if (p->total > 0 && isfinite(p->eta_s))
+        fmt_duration(eta, sizeof eta, fmax(p->eta_s - (now - p->eta_t), 0.0));
+    else if (p->total > 0 && rate > 0)
         fmt_duration(eta, sizeof eta, (p->total - p->done) / rate);
     else
         snprintf(eta, sizeof eta, "--");
@@ -97,6 +99,7 @@ void rw_progress_begin_unit(rw_progress *p, const char *label, double total, con
     p->total = total > 0 && isfinite(total) ? total : 0;
     p->unit = unit;
     p->t_start = p->t_last = rw_progress_now();
+    p->eta_s = NAN;
     p->tty = isatty(STDERR_FILENO);
     p->active = 1;
     if (p->tty)
@@ -122,6 +125,12 @@ void rw_progress_update(rw_progress *p, double done)
     p->t_last = now;
     render(p, now, 0);
     p->drawn = 1;
+}
+
+void rw_progress_set_eta(rw_progress *p, double remaining_s)
+{
+    p->eta_s = remaining_s;
+    p->eta_t = rw_progress_now();
 }
 
 void rw_progress_end(rw_progress *p)

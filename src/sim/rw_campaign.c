@@ -370,10 +370,19 @@ static int states_open(rw_campaign *cp, rw_atomic_file *f)
     return 0;
 }
 
+/* The campaign's progress with the running wheel step `fraction` done. */
+static void campaign_progress(rw_campaign *cp, double fraction)
+{
+    if (cp->eta.rail_steps > 0)
+        rw_progress_set_eta(&cp->progress, rw_eta_remaining(&cp->eta, cp->rail_step, cp->wheel_step, fraction,
+                                                            rw_progress_now() - cp->step_t0));
+    rw_progress_update(&cp->progress, cp->runs_done + fraction);
+}
+
 static int dyn_progress(void *ctx, const rw_dyn_progress *p)
 {
     rw_campaign *cp = ctx;
-    rw_progress_update(&cp->progress, cp->runs_done + (cp->pass_done + p->fraction) / cp->ndir);
+    campaign_progress(cp, (cp->pass_done + p->fraction) / cp->ndir);
     if (rw_signal_pending())
         return RW_ERROR(RW_EINTERRUPT, "interrupted at %.0f m of the line during wheel step %d of rail step %d",
                         p->s, cp->wheel_step + 1, cp->rail_step + 1);
@@ -407,7 +416,7 @@ static int seg_progress(void *ctx, const rw_dyn_progress *p)
             f = r->fraction[k];
             sum += f;
         }
-        rw_progress_update(&cp->progress, cp->runs_done + (cp->pass_done + sum / cp->nseg) / cp->ndir);
+        campaign_progress(cp, (cp->pass_done + sum / cp->nseg) / cp->ndir);
     }
     if (rw_signal_pending())
         return RW_ERROR(RW_EINTERRUPT, "interrupted at %.0f m of the line during wheel step %d of rail step %d",
@@ -516,6 +525,7 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
 
 static void campaign_free(rw_campaign *cp)
 {
+    rw_eta_free(&cp->eta);
     for (int k = 0; k < cp->nseg; k++) {
         rw_dynamics_free(cp->seg_dyn[k]);
         if (cp->seg_rec)
@@ -1148,6 +1158,10 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
     cp.until_reached = 1;
     rw_progress_begin_unit(&cp.progress, "campaign", (double)(R * W), "runs");
     cp.runs_done = (double)(start_r * W + start_w);
+    RW_TRY(rw_eta_init(&cp.eta, R, W));
+    for (int r = 0; r < start_r; r++)
+        rw_eta_skip(&cp.eta, r, W);
+    rw_eta_skip(&cp.eta, start_r, start_w);
     for (cp.rail_step = start_r; cp.rail_step < R; cp.rail_step++) {
         if (cp.rail_step != start_r || start_w == 0) {
             RW_TRY(reset_wheel_profiles(&cp));
@@ -1161,6 +1175,7 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
             rw_step_record *rec = &cp.steps[cp.nsteps];
             rec->rail_step = cp.rail_step + 1;
             rec->wheel_step = cp.wheel_step + 1;
+            cp.step_t0 = rw_progress_now();
             RW_TRY(wheel_step(&cp, rec));
             cp.mileage_km += rec->km_step;
             rec->mileage_km = cp.mileage_km;
@@ -1172,6 +1187,7 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
             cp.last_wheel_step = last_wheel;
             if (last_wheel) {
                 cp.runs_done += (double)(W - 1 - cp.wheel_step); /* the steps until_mileage left out */
+                rw_eta_skip(&cp.eta, cp.rail_step, W - 1 - cp.wheel_step);
                 rw_rail_record *rr = &cp.rail_records[cp.rail_step];
                 rr->rail_step = cp.rail_step + 1;
                 RW_TRY(rail_step(&cp, rr));
@@ -1186,6 +1202,7 @@ int rw_campaign_run(const rw_case *c, const rw_campaign_options *opt, const char
                shuttle builds it for each trip when the next step runs) */
             if (cp.ndir == 1)
                 RW_TRY(refresh_geometry(&cp));
+            rw_eta_step_done(&cp.eta, cp.rail_step, cp.wheel_step, rw_progress_now() - cp.step_t0);
             rw_log_info("rail step %d/%d, wheel step %d/%d: %.0f km (step %.0f km), max wheel wear %.2f mm, "
                         "%s Hb %.2f Lbe %.2f Qr %.2f mm, dynamics %.1f s",
                         rec->rail_step, R, rec->wheel_step, W, rec->mileage_km, rec->km_step, rec->max_wear_mm,

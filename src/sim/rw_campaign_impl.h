@@ -10,6 +10,7 @@
 
 #include "railwear/campaign.h"
 #include "railwear/dynamics.h"
+#include "railwear/eta.h"
 #include "railwear/indices.h"
 #include "railwear/progress.h"
 #include "railwear/refdims.h"
@@ -129,6 +130,8 @@ typedef struct rw_campaign {
     FILE *states_fp;           /* contact_states.csv of the running step, or NULL */
     rw_progress progress;
     double runs_done;
+    rw_eta eta;                /* the remaining time from the finished steps' costs */
+    double step_t0;            /* wall clock at the start of the running wheel step */
     double wall_s;
 } rw_campaign;
 
