@@ -115,7 +115,7 @@ double rw_eta_remaining(const rw_eta *e, int r, int w, double fraction, double e
         return NAN;
     if (isnan(prior)) {
         step = own;
-        level = own / shape[w];
+        level = shape[w] > 0 ? own / shape[w] : own;
     } else if (isnan(own)) {
         step = prior;
     } else {
