@@ -161,6 +161,49 @@ static void test_force_inverse(void **state)
     }
 }
 
+/* KP-7 on an elliptic gap is HZ-P: with p_c = q p0 the approach deepens by s^2, the
+ * region widens by s (s from hertz.h's closed form F, an independent computation), no
+ * strip peak exceeds p_c and the strips carry N.  p_c above p_max leaves the patch
+ * rw_kp_solve's. */
+static void test_pressure_cut_hertz(void **state)
+{
+    (void)state;
+    static gap_buf g;
+    const double R = 0.46, A = 1.0 / (2.0 * R), N = 60e3;
+    const double Bs[] = {0.5 * A, 4.0 * A}, qs[] = {0.3, 0.6, 0.9};
+    rw_kp_options o = RW_KP_OPTIONS_INIT;
+    for (size_t i = 0; i < 2; i++)
+        for (size_t k = 0; k < 3; k++) {
+            gap_quadratic(&g, Bs[i], R, 0.03, 0.0);
+            rw_hertz h;
+            assert_int_equal(rw_hertz_solve(&h, N, A, Bs[i], EST), 0);
+            double s, pc = qs[k] * h.p0;
+            assert_int_equal(rw_hertz_cut_scale(qs[k], &s), 0);
+            assert_int_equal(rw_kp_solve_cut(P, NY, &g.g, N, EST, 0.0, &o, pc), 0);
+            double b = 0.5 * (P->u_hi - P->u_lo), pk = 0.0, load = 0.0;
+            for (int j = 0; j < P->ny; j++) {
+                pk = fmax(pk, P->pk[j]);
+                load += 0.5 * M_PI * P->xl[j] * P->pk[j] * P->dy;
+            }
+            printf("cut B/A %.1f q %.1f: s %.4f; KP approach / s^2 delta %+.3f %%, half-width / s b %+.3f %%, "
+                   "x_l / s a %+.3f %%, strip load %.6g N, p_elastic / p0 %+.3f %%\n", Bs[i] / A, qs[k], s,
+                   100 * (P->approach / (s * s * h.delta) - 1), 100 * (b / (s * h.b) - 1),
+                   100 * (P->xl[NY / 2] / (s * h.a) - 1), load, 100 * (P->p_elastic / h.p0 - 1));
+            assert_close(P->approach, s * s * h.delta, 2e-3, 0.0);
+            assert_close(b, s * h.b, 1e-3, 0.0);
+            assert_close(P->xl[NY / 2], s * h.a, 1e-3, 0.0);
+            assert_close(P->N, N, 1e-5, 0.0);
+            assert_close(load, N, 1e-5, 0.0);
+            assert_true(pk <= pc && P->p_max == pc);
+            assert_close(P->p_elastic, h.p0, 3e-3, 0.0);
+        }
+    gap_quadratic(&g, A, R, 0.03, 0.0);
+    assert_int_equal(rw_kp_solve(P, NY, &g.g, N, EST, 0.0, &o), 0);
+    double d = P->approach, pm = P->p_max;
+    assert_int_equal(rw_kp_solve_cut(P, NY, &g.g, N, EST, 0.0, &o, 1.01 * pm), 0);
+    assert_true(P->approach == d && P->p_max == pm && P->p_elastic == pm);
+}
+
 static void test_bad_input(void **state)
 {
     (void)state;
@@ -495,6 +538,7 @@ int main(void)
         cmocka_unit_test(test_circle_exact),     cmocka_unit_test(test_circle_published_eps),
         cmocka_unit_test(test_ellipse_vs_hertz), cmocka_unit_test(test_two_minima_split),
         cmocka_unit_test(test_force_inverse),    cmocka_unit_test(test_bad_input),
+        cmocka_unit_test(test_pressure_cut_hertz),
         cmocka_unit_test(test_gap_cone_crown),   cmocka_unit_test(test_manchester_pmax),
         cmocka_unit_test(test_manchester_creep), cmocka_unit_test(test_tread_s1002_60e1),
     };

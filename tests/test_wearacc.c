@@ -492,53 +492,82 @@ static void test_errors_and_clipping(void **state)
  * removed volume equals the depth integrated over the grids, the wear lies on the
  * patch's own arc lengths, and its total is the Hertz sink's within what the patch shapes
  * differ by; without profiles the KP sink is the Hertz sink exactly. */
-static void test_kp_patches(void **state)
+/* The state of the left wheel of the Manchester case (y, yaw) carrying N, with its Hertz
+ * ellipse and the two profiles. */
+static rw_contact_state manchester_state(const rw_wrgeom *g, double y, double yaw, double N, const rw_profile *w,
+                                         const rw_profile *r)
 {
-    (void)state;
+    rw_wrgeom_state gs;
+    assert_int_equal(rw_wrgeom_solve(g, y, yaw, &gs), 0);
+    const rw_wrgeom_point *p = &gs.side[0].p[0]; /* left wheel: flange at y > 0 */
+    rw_elastic el;
+    assert_int_equal(rw_hertz_elastic(&el, 210e9, 0.283, 210e9, 0.283), 0);
+    double A, B;
+    assert_int_equal(rw_hertz_curvatures(&A, &B, p->rolling_radius, 1.0 / p->curv_wheel, 1.0 / p->curv_rail,
+                                         p->contact_angle), 0);
+    rw_hertz h;
+    assert_int_equal(rw_hertz_solve(&h, N, A, B, el.Estar), 0);
+    rw_contact_state st = base_state();
+    st.s_wheel = p->s_wheel;
+    st.s_rail = p->s_rail;
+    st.contact_angle = p->contact_angle;
+    st.rolling_radius = p->rolling_radius;
+    st.N = N;
+    st.a = h.a;
+    st.b = h.b;
+    st.penetration = h.delta;
+    st.xi = 2e-3;
+    st.eta = 3e-3;
+    st.phi = -sin(p->contact_angle) / p->rolling_radius;
+    st.wheel_profile = w;
+    st.rail_profile = r;
+    return st;
+}
+
+/* The Manchester profiles (S1002 / UIC60, no inclination), their contact geometry and
+ * the two materials. */
+typedef struct manchester_fixture {
     rw_material wm, rm;
-    material(&wm, RW_MATERIAL_WHEEL, 289);
-    material(&rm, RW_MATERIAL_RAIL, 278);
-    rw_profile *w = NULL, *r = NULL;
-    assert_int_equal(rw_profile_load(&w, rw_test_reference_path("profiles/CONTACT_MBench_S1002_v3.prw"),
+    rw_profile *w, *r;
+    rw_wrgeom *g;
+} manchester_fixture;
+
+static void manchester_open(manchester_fixture *f, double wheel_hb, double rail_hb)
+{
+    material(&f->wm, RW_MATERIAL_WHEEL, wheel_hb);
+    material(&f->rm, RW_MATERIAL_RAIL, rail_hb);
+    f->w = f->r = NULL;
+    f->g = NULL;
+    assert_int_equal(rw_profile_load(&f->w, rw_test_reference_path("profiles/CONTACT_MBench_S1002_v3.prw"),
                                      RW_PROFILE_WHEEL), 0);
-    assert_int_equal(rw_profile_load(&r, rw_test_reference_path("profiles/CONTACT_MBench_UIC60_v3.prr"),
+    assert_int_equal(rw_profile_load(&f->r, rw_test_reference_path("profiles/CONTACT_MBench_UIC60_v3.prr"),
                                      RW_PROFILE_RAIL), 0);
     rw_wrgeom_params par = RW_WRGEOM_PARAMS_INIT;
     par.inclination = 0.0;
-    rw_wrgeom *g = NULL;
-    assert_int_equal(rw_wrgeom_new(&g, w, w, r, r, &par), 0);
+    assert_int_equal(rw_wrgeom_new(&f->g, f->w, f->w, f->r, f->r, &par), 0);
+}
+
+static void manchester_close(manchester_fixture *f)
+{
+    rw_wrgeom_free(f->g);
+    rw_profile_free(f->w);
+    rw_profile_free(f->r);
+}
+
+static void test_kp_patches(void **state)
+{
+    (void)state;
+    manchester_fixture f;
+    manchester_open(&f, 289, 278);
     const double ys[2] = {0.0, 7e-3}, yaws[2] = {0.0, 16.8e-3}, Ns[2] = {1e4, 1.4e4};
     for (int c = 0; c < 2; c++) {
-        rw_wrgeom_state gs;
-        assert_int_equal(rw_wrgeom_solve(g, ys[c], yaws[c], &gs), 0);
-        const rw_wrgeom_point *p = &gs.side[0].p[0]; /* left wheel: flange at y > 0 */
-        rw_elastic el;
-        assert_int_equal(rw_hertz_elastic(&el, 210e9, 0.283, 210e9, 0.283), 0);
-        double A, B;
-        assert_int_equal(rw_hertz_curvatures(&A, &B, p->rolling_radius, 1.0 / p->curv_wheel, 1.0 / p->curv_rail,
-                                             p->contact_angle), 0);
-        rw_hertz h;
-        assert_int_equal(rw_hertz_solve(&h, Ns[c], A, B, el.Estar), 0);
-        rw_contact_state st = base_state();
-        st.s_wheel = p->s_wheel;
-        st.s_rail = p->s_rail;
-        st.contact_angle = p->contact_angle;
-        st.rolling_radius = p->rolling_radius;
-        st.N = Ns[c];
-        st.a = h.a;
-        st.b = h.b;
-        st.penetration = h.delta;
-        st.xi = 2e-3;
-        st.eta = 3e-3;
-        st.phi = -sin(p->contact_angle) / p->rolling_radius;
-        st.wheel_profile = w;
-        st.rail_profile = r;
+        rw_contact_state st = manchester_state(f.g, ys[c], yaws[c], Ns[c], f.w, f.r);
         rw_wearacc *acc[3] = {NULL, NULL, NULL};
         for (int m = 0; m < 3; m++) {
             rw_wearacc_options o;
             rw_wearacc_options_default(&o);
             o.contact.model = m == 0 ? RW_CONTACT_HERTZ : RW_CONTACT_KP;
-            assert_int_equal(rw_wearacc_new(&acc[m], &o, &wm, &rm), 0);
+            assert_int_equal(rw_wearacc_new(&acc[m], &o, &f.wm, &f.rm), 0);
             assert_int_equal(rw_wearacc_begin_case(acc[m], 1.0, 100.0), 0);
             rw_contact_state sm = st;
             if (m == 2)
@@ -575,9 +604,41 @@ static void test_kp_patches(void **state)
         for (int m = 0; m < 3; m++)
             rw_wearacc_free(acc[m]);
     }
-    rw_wrgeom_free(g);
-    rw_profile_free(w);
-    rw_profile_free(r);
+    manchester_close(&f);
+}
+
+/* damage.pressure_cut on a Kik-Piotrowski patch (KP-7): the Manchester flange state at
+ * 14 kN (p_max 2.6 GPa) on a wheel of 150 HB (p_c 1.47 GPa).  The patch is cut, and its
+ * wear is the cut Hertz ellipse's (HZ-P, a separate computation) within 2 % (the two
+ * models differ by 0.4 % uncut, test_kp_patches); the cut changes the wear. */
+static void test_kp_pressure_cut(void **state)
+{
+    (void)state;
+    manchester_fixture f;
+    manchester_open(&f, 150, 278);
+    rw_contact_state st = manchester_state(f.g, 7e-3, 16.8e-3, 1.4e4, f.w, f.r);
+    double vol[3];
+    for (int m = 0; m < 3; m++) { /* Hertz cut, KP cut, KP uncut */
+        rw_wearacc_options o;
+        rw_wearacc_options_default(&o);
+        o.contact.model = m == 0 ? RW_CONTACT_HERTZ : RW_CONTACT_KP;
+        o.pressure_cut = m == 2 ? RW_WEARACC_CUT_NONE : RW_WEARACC_CUT_HARDNESS;
+        rw_wearacc *acc = NULL;
+        assert_int_equal(rw_wearacc_new(&acc, &o, &f.wm, &f.rm), 0);
+        assert_int_equal(rw_wearacc_begin_case(acc, 1.0, 100.0), 0);
+        assert_int_equal(rw_wearacc_push(acc, &st), 0);
+        rw_wearacc_stats sk;
+        rw_wearacc_get_stats(acc, &sk);
+        assert_int_equal(sk.cut, m == 2 ? 0 : 1);
+        assert_int_equal(sk.kp_patches, m == 0 ? 0 : 1);
+        vol[m] = sk.volume_wheel;
+        rw_wearacc_free(acc);
+    }
+    print_message("KP pressure cut: wheel wear volume KP cut %.4g, Hertz cut %.4g (%+.2f %%), KP uncut %.4g m^2\n",
+                  vol[1], vol[0], 100.0 * (vol[1] / vol[0] - 1.0), vol[2]);
+    assert_close(vol[1], vol[0], 0.02, 0.0);
+    assert_true(fabs(vol[1] / vol[2] - 1.0) > 0.05);
+    manchester_close(&f);
 }
 
 static void test_schema(void **state)
@@ -607,6 +668,7 @@ int main(void)
         cmocka_unit_test(test_errors_and_clipping),
         cmocka_unit_test(test_schema),
         cmocka_unit_test(test_kp_patches),
+        cmocka_unit_test(test_kp_pressure_cut),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -1,5 +1,5 @@
 /* railwear — non-Hertzian normal contact of wheel and rail after Kik and Piotrowski
- * ([KP08], docs/references.md eqs. KP-1 .. KP-6): the contact region from the
+ * ([KP08], docs/references.md eqs. KP-1 .. KP-7): the contact region from the
  * virtual interpenetration of the undeformed profiles, a semi-elliptic pressure
  * along every strip in the rolling direction, the normal force from the approach.
  *
@@ -109,6 +109,7 @@ typedef struct rw_kp_patch {
     double u_max;           /* point of largest interpenetration, m */
     double area;            /* int 2 x_l du, m^2 */
     double p_max;           /* Pa */
+    double p_elastic;       /* p_max of the elastic patch carrying N (rw_kp_solve_cut: before the cut), Pa */
     double a_eq, b_eq;      /* equivalent ellipse: a rolling, b lateral, m */
     double eps, kappa;      /* the reduction used: eps (eps_y for KP-6) and x_l's kappa */
     int hit_window;         /* the region reached an open end of the gap sample */
@@ -127,5 +128,13 @@ int rw_kp_from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double d
  * guess > 0 starts the search (e.g. the Hertz approach), else one is made up. */
 int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
                 const rw_kp_options *opt);
+
+/* rw_kp_solve with the pressure cut at the flow pressure p_cut (KP-7, the strip form of
+ * HZ-P): where the elastic patch's p_max exceeds p_cut, the approach deepens until the
+ * strips, each with its semi-elliptic peak cut to min(pk, p_cut) and its half-length
+ * kept, carry N; pk and p_max are then the cut ones, p_elastic the elastic patch's peak.
+ * p_cut <= 0 or p_max <= p_cut: rw_kp_solve's patch. */
+int rw_kp_solve_cut(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
+                    const rw_kp_options *opt, double p_cut);
 
 #endif

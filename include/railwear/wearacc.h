@@ -68,9 +68,10 @@
 /* Tangential solver on the Hertz ellipse (the patch model always uses FASTSIM strip by strip). */
 enum { RW_WEARACC_FASTSIM = 0, RW_WEARACC_FASTRIP = 1 /* fastrip.h */ };
 
-/* Plastic limit of the Hertz pressure in the sink (HZ-P, hertz.h rw_hertz_cut_scale):
- * none, or the Brinell hardness of the softer body (HB x 9.80665 MPa, Tabor's flow
- * pressure of a fully plastic contact, [Johnson] §6.2) with the patch widened to carry N. */
+/* Plastic limit of the contact pressure in the sink (HZ-P, hertz.h rw_hertz_cut_scale, on
+ * the Hertz ellipse; KP-7, kp.h rw_kp_solve_cut, on Kik-Piotrowski patches): none, or the
+ * Brinell hardness of the softer body (HB x 9.80665 MPa, Tabor's flow pressure of a fully
+ * plastic contact, [Johnson] §6.2) with the patch widened to carry N. */
 enum { RW_WEARACC_CUT_NONE = 0, RW_WEARACC_CUT_HARDNESS = 1 };
 
 enum {
@@ -134,7 +135,7 @@ typedef struct rw_wearacc_stats {
     size_t kp_fallback;       /* states of the KP model that took the Hertz path */
     size_t kp_window;         /* KP patches that reached the sampling window (40 mm) */
     size_t kp_reused;         /* KP patches solved on the gap sample of an earlier state */
-    size_t cut;               /* Hertz states whose pressure was cut (pressure_cut) */
+    size_t cut;               /* states whose pressure was cut (pressure_cut), either model */
 } rw_wearacc_stats;
 
 /* New sink for a wheel material and a rail material (borrowed: they must outlive

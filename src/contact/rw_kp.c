@@ -198,7 +198,7 @@ static void empty_patch(rw_kp_patch *p, double delta0)
     p->N = 0.0;
     p->approach = delta0;
     p->u_lo = p->u_hi = p->u_max = 0.0;
-    p->area = p->p_max = p->a_eq = p->b_eq = 0.0;
+    p->area = p->p_max = p->p_elastic = p->a_eq = p->b_eq = 0.0;
     p->eps = 0.5;
     p->kappa = 1.0;
 }
@@ -262,6 +262,7 @@ static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double 
     for (int j = 0; j < ny; j++)
         out->pk[j] = out->N * out->xl[j] / s1; /* KP-3 */
     out->p_max = out->N * xlmax / s1;         /* KP-5 */
+    out->p_elastic = out->p_max;
     out->area = area;
     /* equivalent ellipse: same area, a/b = x_l,max / half-width */
     double ratio = xlmax / (0.5 * (u2 - u1));
@@ -276,32 +277,73 @@ int rw_kp_from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double d
     return from_approach(out, ny, gap, delta0, Estar, opt, 0.5);
 }
 
-int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
-                const rw_kp_options *opt)
+/* Load of the patch with every strip's peak cut at p_cut (KP-7): each strip keeps its
+ * half-length and a semi-elliptic pressure of peak min(pk, p_cut). */
+static double cut_load(const rw_kp_patch *p, double p_cut)
+{
+    if (!(p_cut > 0.0))
+        return p->N;
+    double el = 0.0, cut = 0.0;
+    for (int j = 0; j < p->ny; j++) {
+        el += p->xl[j] * p->pk[j];
+        cut += p->xl[j] * fmin(p->pk[j], p_cut);
+    }
+    return el > 0.0 ? p->N * cut / el : 0.0;
+}
+
+/* The approach whose patch carries N, the strips cut at p_cut when p_cut > 0: secant
+ * on log N(log delta), the slope bounded (Hertz: 3/2). */
+static int solve_load(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
+                      const rw_kp_options *opt, double p_cut)
 {
     if (!(N > 0.0) || !isfinite(N))
         return RW_ERROR(RW_EINPUT, "Kik-Piotrowski: normal force %g N must be > 0", N);
-    double d = guess > 0.0 ? guess : 1e-4, dprev = 0.0, Nprev = 0.0, p = 1.5, eps = 0.5;
+    double d = guess > 0.0 ? guess : 1e-4, dprev = 0.0, Nprev = 0.0, p = 1.5, eps = 0.5, load = 0.0;
     for (int it = 0; it < 60; it++) {
         RW_CHECK(from_approach(out, ny, gap, d, Estar, opt, eps));
+        load = cut_load(out, p_cut);
         if (out->N > 0.0)
             eps = out->eps; /* the next approach starts KP-6 where this one ended */
-        if (out->N > 0.0 && fabs(out->N / N - 1.0) <= 1e-5)
+        if (load > 0.0 && fabs(load / N - 1.0) <= 1e-5)
             return 0;
-        if (!(out->N > 0.0)) { /* below the first sample: open the region */
+        if (!(load > 0.0)) { /* below the first sample: open the region */
             dprev = 0.0;
             d *= 4.0;
             continue;
         }
-        /* secant on log N(log delta), slope bounded (Hertz: 3/2) */
-        if (dprev > 0.0 && Nprev > 0.0 && d != dprev && out->N != Nprev) {
-            double ps = log(out->N / Nprev) / log(d / dprev);
+        if (dprev > 0.0 && Nprev > 0.0 && d != dprev && load != Nprev) {
+            double ps = log(load / Nprev) / log(d / dprev);
             p = isfinite(ps) ? fmin(4.0, fmax(0.5, ps)) : 1.5;
         }
         dprev = d;
-        Nprev = out->N;
-        double step = pow(N / out->N, 1.0 / p);
+        Nprev = load;
+        double step = pow(N / load, 1.0 / p);
         d *= fmin(8.0, fmax(0.125, step));
     }
-    return RW_ERROR(RW_ENUMERIC, "Kik-Piotrowski: no approach carries N = %g N (last %g N at %g m)", N, out->N, d);
+    return RW_ERROR(RW_ENUMERIC, "Kik-Piotrowski: no approach carries N = %g N (last %g N at %g m)", N, load, d);
+}
+
+int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
+                const rw_kp_options *opt)
+{
+    RW_CHECK(solve_load(out, ny, gap, N, Estar, guess, opt, 0.0));
+    out->p_elastic = out->p_max;
+    return 0;
+}
+
+int rw_kp_solve_cut(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
+                    const rw_kp_options *opt, double p_cut)
+{
+    RW_CHECK(rw_kp_solve(out, ny, gap, N, Estar, guess, opt));
+    const double p_el = out->p_max;
+    if (!(p_cut > 0.0) || p_el <= p_cut)
+        return 0;
+    /* Hertz: the approach grows as s^2 >= p0 / p_c (HZ-P's small-cut limit 8 p0 / (3 pi p_c)) */
+    RW_CHECK(solve_load(out, ny, gap, N, Estar, out->approach * p_el / p_cut, opt, p_cut));
+    out->N = cut_load(out, p_cut);
+    for (int j = 0; j < out->ny; j++)
+        out->pk[j] = fmin(out->pk[j], p_cut);
+    out->p_max = fmin(out->p_max, p_cut);
+    out->p_elastic = p_el;
+    return 0;
 }

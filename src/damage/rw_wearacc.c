@@ -116,8 +116,9 @@ static const rw_cfg_key wearacc_keys[] = {
      .help = "tangential solver on the Hertz ellipse: fastsim, or fastrip (strip theory, Sichani et al. 2016; "
              "Coulomb, elliptic bound, three flexibilities)"},
     {.name = "pressure_cut", .type = RW_CFG_ENUM, .def = "hardness", .enum_names = cut_names, .offset = OO(pressure_cut),
-     .help = "plastic limit of the Hertz pressure: hardness (cut at the softer body's Brinell hardness, the "
-             "patch widened to carry N and solved strip by strip by FASTSIM; HZ-P) or none (elastic)"},
+     .help = "plastic limit of the contact pressure: hardness (cut at the softer body's Brinell hardness, the "
+             "patch widened to carry N and solved strip by strip by FASTSIM; HZ-P on the Hertz ellipse, KP-7 "
+             "on a Kik-Piotrowski patch) or none (elastic)"},
     {.name = "slip_friction", .type = RW_CFG_BOOL, .def = "false", .offset = OO(slip_friction),
      .help = "per-cell slip-dependent friction (001 eq. 8) instead of the state's mu"},
     {.name = "friction_mu0", .type = RW_CFG_DOUBLE, .def = "0.55", .min = 0.01, .max = 2, .offset = OO(friction.mu0),
@@ -533,7 +534,8 @@ static int kp_patch(rw_wearacc *a, const rw_contact_state *st, const rw_fastsim_
             if (!c->valid)
                 return 0;
         }
-        int rc = rw_kp_solve(a->patch, a->opt.ny, &c->gap, st->N, el.Estar, guess, &a->opt.contact.kp);
+        int rc = rw_kp_solve_cut(a->patch, a->opt.ny, &c->gap, st->N, el.Estar, guess, &a->opt.contact.kp,
+                                 a->p_cut);
         if (rc < 0) {
             rw_error_clear();
             c->valid = 0;
@@ -576,8 +578,10 @@ static int push_kp(rw_wearacc *a, const rw_contact_state *st, const rw_fastsim_i
     RW_CHECK(rw_fastsim_solve_patch(a->ws, in, &pt, &res));
     a->st.solved++;
     a->st.kp_patches++;
-    /* the ellipse of the patch's peak pressure, with the equivalent ellipse's ratio */
-    double ab = 3.0 * st->N / (2.0 * M_PI * p->p_max), r = p->a_eq / p->b_eq;
+    a->st.cut += (size_t)(p->p_elastic > p->p_max);
+    /* the risk ellipse: the elastic patch's peak pressure (as HZ-P keeps the elastic
+     * ellipse), with the equivalent ellipse's ratio */
+    double ab = 3.0 * st->N / (2.0 * M_PI * p->p_elastic), r = p->a_eq / p->b_eq;
     return accumulate(a, st, a->ws, sqrt(ab * r), sqrt(ab / r));
 }
 
