@@ -4,8 +4,11 @@
 # data/profiles/), USFD law, adaptive steps of D_step = 0.025 mm (002 §3.1 uses 0.1 mm,
 # which is not converged here: docs/validation.md, "CRH2, step size").  Measured
 # (002 §3.1): maximum wear about 0.35 mm at 83 000 km and about 0.7 mm at 192 000 km
-# (data/measured/crh2_wear_depth.csv).  Rigid track here; 002 couples a slab track
-# (data/tracks/crts1_slab.yaml) that the dynamics does not yet use.
+# (data/measured/crh2_wear_depth.csv).  Rigid track here: 002's CRTS I slab
+# (data/tracks/crts1_slab.yaml) enters the dynamics only through the vertical load ratio
+# (docs/dynamics.md), which on these smooth rails is 1: with it the first step of 0.1 mm
+# takes 14 685.8 km against 14 686.3 km on rigid track, and the first 2 km of the line
+# cost 13.7 s against 1.4 s.
 name: crh2_wuhan_guangzhou
 description: CRH2 on the Wuhan - Guangzhou line, 002 Table 2 curve shares, LMA/CN60, D_step 0.025 mm
 
