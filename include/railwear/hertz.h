@@ -56,6 +56,10 @@ typedef struct rw_hertz {
 int rw_hertz_solve(rw_hertz *out, double N, double A, double B, double Estar);
 int rw_hertz_solve_exact(rw_hertz *out, double N, double A, double B, double Estar);
 
+/* Peak pressure of the Hertz ellipse with semi-axes a, b carrying N: p0 = 3 N / (2 pi a b)
+ * (003 eq. 1, 001 eq. 12, [Hertz]). */
+double rw_hertz_peak_pressure(double N, double a, double b);
+
 /* Spring constant K of N = K delta^(3/2) for given curvature sums: independent
  * of N; 002 eq. 2 writes N = (delta/G_H)^(3/2), i.e. G_H = K^(-2/3). */
 int rw_hertz_stiffness(double *out_K, double A, double B, double Estar);

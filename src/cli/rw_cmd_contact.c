@@ -501,7 +501,7 @@ static int solve_case(contact_result *r, const contact_case *c, const contact_op
                      c->in.phi);
     RW_CHECK(rw_creep_solve(&r->out, o->law, &c->in, &par));
     r->p_max = (c->is_fastsim && o->bound == RW_FASTSIM_PARABOLIC) ? 2.0 * c->N / (M_PI * c->a * c->b)
-                                                                    : 3.0 * c->N / (2.0 * M_PI * c->a * c->b);
+                                                                    : rw_hertz_peak_pressure(c->N, c->a, c->b);
     r->power = NAN;
     if (c->is_fastsim) {
         double P = 0.0;

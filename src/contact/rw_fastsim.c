@@ -14,6 +14,7 @@
 #include <string.h>
 
 #include "railwear/error.h"
+#include "railwear/hertz.h"
 #include "railwear/kalker.h"
 
 #if defined(__SSE2__)
@@ -672,7 +673,7 @@ int rw_fastsim_solve(rw_fastsim_ws *ws, const rw_fastsim_input *in, rw_fastsim_r
     }
 
     reduce_strips(ws, shape, pscale, out);
-    out->p_max = in->bound == RW_FASTSIM_ELLIPTIC ? 3.0 * in->N / (2.0 * M_PI * a * b)
+    out->p_max = in->bound == RW_FASTSIM_ELLIPTIC ? rw_hertz_peak_pressure(in->N, a, b)
                                                   : 2.0 * in->N / (M_PI * a * b);
     out->L = L;
     ws->cells_done += (double)ws->ncell;

@@ -168,7 +168,7 @@ static void finish(rw_hertz *out, double N, double A, double B, double Estar,
     out->Eell = E;
     if (N > 0.0) {
         out->c = sqrt(out->a * out->b);
-        out->p0 = 3.0 * N / (2.0 * M_PI * out->a * out->b);
+        out->p0 = rw_hertz_peak_pressure(N, out->a, out->b);
         out->delta = delta;
     } else {
         out->a = out->b = out->c = out->p0 = out->delta = 0.0;
@@ -269,4 +269,9 @@ int rw_hertz_curvatures(double *out_A, double *out_B, double R, double r_wheel,
     *out_A = A;
     *out_B = B;
     return 0;
+}
+
+double rw_hertz_peak_pressure(double N, double a, double b)
+{
+    return 3.0 * N / (2.0 * M_PI * a * b);
 }

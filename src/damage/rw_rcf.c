@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "railwear/error.h"
+#include "railwear/hertz.h"
 #include "railwear/update.h"
 
 #define MPA 1e6
@@ -99,7 +100,7 @@ int rw_rcf_risk_eval(rw_rcf_risk *out, double N, double Fx, double Fy, double a,
         return RW_ERROR(RW_EINPUT, "risk indices need N, a, b > 0 (got %g N, %g m, %g m)", N, a, b);
     if (!(k > 0.0) || !(sigma_y > 0.0))
         return RW_ERROR(RW_EINPUT, "risk indices need k, sigma_y > 0 (got %g, %g Pa)", k, sigma_y);
-    out->p0 = 3.0 * N / (2.0 * M_PI * a * b);            /* 003 eq. 1 */
+    out->p0 = rw_hertz_peak_pressure(N, a, b);           /* 003 eq. 1 */
     out->mu_eff = sqrt(Fx * Fx + Fy * Fy) / N;
     out->load = out->p0 / k;
     out->fi_surf = out->mu_eff - 2.0 * M_PI * a * b * k / (3.0 * N); /* = mu_eff - k / p0 */
