@@ -630,7 +630,7 @@ int rw_wearacc_push(void *ctx, const rw_contact_state *st)
         a->st.kp_fallback++;
     }
     if (a->p_cut > 0.0) {
-        double p0 = 1.5 * st->N / (M_PI * st->a * st->b);
+        double p0 = rw_hertz_peak_pressure(st->N, st->a, st->b);
         if (p0 > a->p_cut)
             return push_cut(a, st, &in, a->p_cut / p0);
     }

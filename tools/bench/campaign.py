@@ -17,21 +17,26 @@ PAIRS = int(os.environ.get("BENCH_PAIRS", "5"))
 BASE = ["--quiet", "--set", "output.plots=false", "--set", "campaign.rail_steps=1"]
 
 
+def finish(p, t0, d):
+    """Wait for run p started at t0 into d: wall and processor time and the peak resident
+    memory of that process alone (os.wait4 gives each child's own rusage); None if it
+    failed."""
+    _, status, ru = os.wait4(p.pid, 0)
+    wall = time.monotonic() - t0
+    if os.waitstatus_to_exitcode(status) != 0:
+        return None
+    s = json.load(open(os.path.join(d, "summary.json")))
+    return {"wall": wall, "cpu": ru.ru_utime + ru.ru_stime, "rss_mb": ru.ru_maxrss / 1024.0,
+            "km": s["steps"][-1]["mileage_km"] if s["steps"] else float("nan")}
+
+
 def run(extra, threads=1):
-    """One run; wall and processor time and the peak resident memory of that process
-    alone (os.wait4 gives each child's own rusage)."""
+    """One run and its figures (finish)."""
     with tempfile.TemporaryDirectory() as d:
         t0 = time.monotonic()
         p = subprocess.Popen([RW, *BASE, *extra, "--threads", str(threads), "--out", d, "config/florence_tram.yaml"],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        _, status, ru = os.wait4(p.pid, 0)
-        wall = time.monotonic() - t0
-        p.returncode = os.waitstatus_to_exitcode(status)
-        if p.returncode != 0:
-            return None
-        s = json.load(open(os.path.join(d, "summary.json")))
-        return {"wall": wall, "cpu": ru.ru_utime + ru.ru_stime, "rss_mb": ru.ru_maxrss / 1024.0,
-                "km": s["steps"][-1]["mileage_km"] if s["steps"] else float("nan")}
+        return finish(p, t0, d)
 
 
 def parse_eta(text):
@@ -56,14 +61,10 @@ def run_eta(extra, threads=2):
             m = re.match(r"campaign: .* ETA (\S+)", line)
             if m:
                 seen.append((time.monotonic() - t0, parse_eta(m.group(1))))
-        _, status, ru = os.wait4(p.pid, 0)
-        wall = time.monotonic() - t0
-        if os.waitstatus_to_exitcode(status) != 0:
+        r = finish(p, t0, d)
+        if r is None:
             return None, []
-        s = json.load(open(os.path.join(d, "summary.json")))
-        r = {"wall": wall, "cpu": ru.ru_utime + ru.ru_stime, "rss_mb": ru.ru_maxrss / 1024.0,
-             "km": s["steps"][-1]["mileage_km"] if s["steps"] else float("nan")}
-        return r, [(t, eta, wall - t) for t, eta in seen]
+        return r, [(t, eta, r["wall"] - t) for t, eta in seen]
 
 
 def eta_table(trace, wall):
