@@ -98,6 +98,32 @@ int rw_hunting_straight_dynamics(rw_line **out_line, rw_dynamics **out_dyn, cons
                                  const rw_wrgeom_table *const *tables, double V, double length, double mu,
                                  const rw_dyn_options *dyn, rw_dyn_geometry_fn fn, void *ctx);
 
+/* The lateral displacement of one body, sampled along a critical-speed run, that
+ * stops the run once the motion has died out.  With n samples recorded, the run
+ * stops when n > 200, 3 n > n_expected, |y| of the last sample < y_now, and
+ * measure(y, n - 200, n) < y_window: measure is rw_hunting_amplitude (half peak
+ * to peak) or rw_hunting_peak (largest |y|). */
+typedef struct rw_decay_trace {
+    rw_dynamics *d;
+    int body;
+    double *y;
+    size_t n, cap;
+    size_t n_expected; /* samples the whole run would give (0: no minimum) */
+    double y_now;      /* m */
+    double y_window;   /* m */
+    double (*measure)(const double *y, size_t i0, size_t n);
+    int died;          /* 1: the run was stopped because the motion died out */
+} rw_decay_trace;
+
+/* The value rw_dynamics_run returns when the trace stopped it. */
+#define RW_DECAY_STOP (-1001)
+
+/* Largest |y| of y[i0 .. n) (0 when empty). */
+double rw_hunting_peak(const double *y, size_t i0, size_t n);
+
+/* The sample callback of rw_dynamics_run for a rw_decay_trace (ctx). */
+int rw_decay_trace_record(void *ctx, const rw_dyn_progress *pg);
+
 /* One run at V from state[4 * nbodies] (y, yaw, ydot, yawdot per body, the
  * layout of rw_dynamics_set_initial); on return state holds the end state
  * (unchanged when the run failed). */

@@ -77,30 +77,29 @@ cleanup:
     return rc;
 }
 
-typedef struct trace {
-    rw_dynamics *d;
-    int body;
-    double *y;
-    size_t n, cap, nexp; /* samples, capacity, expected samples of the run */
-    double a_dead;       /* stop early when the amplitude fell below this */
-    int dead;
-} trace;
-
-#define HUNT_STOP (-1001)
-
-static int record(void *ctx, const rw_dyn_progress *pg)
+double rw_hunting_peak(const double *y, size_t i0, size_t n)
 {
-    trace *tr = ctx;
+    double amax = 0;
+    for (size_t k = i0; k < n; ++k)
+        if (fabs(y[k]) > amax)
+            amax = fabs(y[k]);
+    return amax;
+}
+
+int rw_decay_trace_record(void *ctx, const rw_dyn_progress *pg)
+{
+    rw_decay_trace *tr = ctx;
     double st[4];
     (void)pg;
-    RW_CHECK(rw_dynamics_body_state(tr->d, (size_t)tr->body, st));
+    if (rw_dynamics_body_state(tr->d, (size_t)tr->body, st) < 0)
+        return RW_ERROR(RW_EINTERNAL, "critical speed: no body %d", tr->body);
     RW_CHECK(RW_VEC_RESERVE(tr->y, tr->cap, tr->n + 1, 8192));
     tr->y[tr->n++] = st[0];
-    /* the cycle has died out: the last 200 samples (after the first third) all tiny */
-    if (tr->n > 200 && 3 * tr->n > tr->nexp && fabs(st[0]) < tr->a_dead &&
-        rw_hunting_amplitude(tr->y, tr->n - 200, tr->n) < tr->a_dead) {
-        tr->dead = 1;
-        return HUNT_STOP;
+    /* the motion has died out: the last 200 samples (after the first third) all small */
+    if (tr->n > 200 && 3 * tr->n > tr->n_expected && fabs(st[0]) < tr->y_now &&
+        tr->measure(tr->y, tr->n - 200, tr->n) < tr->y_window) {
+        tr->died = 1;
+        return RW_DECAY_STOP;
     }
     return 0;
 }
@@ -118,7 +117,7 @@ int rw_hunting_run_at(rw_hunting_point *out, double *state, const rw_vehicle *v,
     rw_hunting_options opt;
     rw_line *line = NULL;
     rw_dynamics *dyn = NULL;
-    trace tr;
+    rw_decay_trace tr;
     memset(&tr, 0, sizeof tr);
     memset(out, 0, sizeof *out);
     options(&opt, opt_in);
@@ -132,10 +131,11 @@ int rw_hunting_run_at(rw_hunting_point *out, double *state, const rw_vehicle *v,
         RW_TRY(rw_dynamics_set_initial(dyn, b, state[4 * b], state[4 * b + 1], state[4 * b + 2], state[4 * b + 3]));
     tr.d = dyn;
     tr.body = opt.body >= 0 ? opt.body : v->pairs[0].body;
-    tr.nexp = (size_t)(opt.length / (opt.dyn ? opt.dyn->sample_distance : 0.25));
-    tr.a_dead = 0.25 * opt.a_min;
-    rc = rw_dynamics_run(dyn, NULL, record, &tr);
-    if (rc == HUNT_STOP || tr.dead) {
+    tr.n_expected = (size_t)(opt.length / (opt.dyn ? opt.dyn->sample_distance : 0.25));
+    tr.y_now = tr.y_window = 0.25 * opt.a_min;
+    tr.measure = rw_hunting_amplitude;
+    rc = rw_dynamics_run(dyn, NULL, rw_decay_trace_record, &tr);
+    if (rc == RW_DECAY_STOP || tr.died) {
         rc = 0;
         rw_error_clear();
         out->alive = 0;

@@ -625,41 +625,6 @@ void rw_crit_decay(rw_crit_run *out, const double *y, size_t n, const rw_crit_op
     free(amp);
 }
 
-typedef struct crit_trace {
-    rw_dynamics *d;
-    int body;
-    double *y;
-    size_t n, cap;
-    double y_negligible;
-    int decayed;
-} crit_trace;
-
-#define CRIT_STOP (-1000)
-
-static int crit_record(void *ctx, const rw_dyn_progress *pg)
-{
-    crit_trace *tr = ctx;
-    double st[4];
-    (void)pg;
-    if (rw_dynamics_body_state(tr->d, (size_t)tr->body, st) < 0)
-        return RW_ERROR(RW_EINTERNAL, "critical speed: no body %d", tr->body);
-    RW_CHECK(RW_VEC_RESERVE(tr->y, tr->cap, tr->n + 1, 4096));
-    tr->y[tr->n++] = st[0];
-    /* stop early once the motion has died out (both displacement and velocity) */
-    if (tr->n > 200 && fabs(st[0]) < 0.2 * tr->y_negligible) {
-        size_t k0 = tr->n - 200;
-        double amax = 0;
-        for (size_t k = k0; k < tr->n; ++k)
-            if (fabs(tr->y[k]) > amax)
-                amax = fabs(tr->y[k]);
-        if (amax < 0.5 * tr->y_negligible) {
-            tr->decayed = 1;
-            return CRIT_STOP;
-        }
-    }
-    return 0;
-}
-
 static void crit_opts(rw_crit_options *o, const rw_crit_options *opt)
 {
     rw_crit_options d = RW_CRIT_OPTIONS_INIT;
@@ -673,7 +638,7 @@ int rw_crit_run_at(rw_crit_run *out, const rw_vehicle *v, const rw_wrgeom_table 
     rw_crit_options opt;
     rw_line *line = NULL;
     rw_dynamics *dyn = NULL;
-    crit_trace tr;
+    rw_decay_trace tr;
     memset(&tr, 0, sizeof tr);
     memset(out, 0, sizeof *out);
     crit_opts(&opt, opt_in);
@@ -686,9 +651,12 @@ int rw_crit_run_at(rw_crit_run *out, const rw_vehicle *v, const rw_wrgeom_table 
         RW_TRY(rw_dynamics_set_initial(dyn, (size_t)v->pairs[p].body, opt.y0, 0.0, opt.ydot0, 0.0));
     tr.d = dyn;
     tr.body = opt.body >= 0 ? opt.body : v->pairs[0].body;
-    tr.y_negligible = opt.y_negligible;
-    rc = rw_dynamics_run(dyn, NULL, crit_record, &tr);
-    if (rc == CRIT_STOP || tr.decayed) {
+    /* stopped once displacement and velocity have died out */
+    tr.y_now = 0.2 * opt.y_negligible;
+    tr.y_window = 0.5 * opt.y_negligible;
+    tr.measure = rw_hunting_peak;
+    rc = rw_dynamics_run(dyn, NULL, rw_decay_trace_record, &tr);
+    if (rc == RW_DECAY_STOP || tr.died) {
         rc = 0;
         rw_error_clear();
     } else if (rc == RW_ENUMERIC) {
@@ -700,7 +668,7 @@ int rw_crit_run_at(rw_crit_run *out, const rw_vehicle *v, const rw_wrgeom_table 
         goto cleanup;
     }
     rw_crit_decay(out, tr.y, tr.n, &opt);
-    if (tr.decayed)
+    if (tr.died)
         out->stable = 1;
     if (out->failed)
         out->stable = 0;

@@ -257,14 +257,19 @@ static int check_pair_key(const sw_ctx *c, const yaml_node_pair_t *start, const 
     return 0;
 }
 
-/* The text of the value node v into b (b->s for the caller to free) and where it
- * stands into vloc (SW_WHERE_MAX). */
-static int value_text(const sw_ctx *c, const yaml_node_t *v, sbuf *b, char *vloc)
+/* Set key to the text of the value node v on task t (the value's place kept for
+ * messages). */
+static int task_set(const sw_ctx *c, rw_sweep *s, sw_task *t, const char *key, const yaml_node_t *v)
 {
-    int rc = node_text(c, v, b, 0);
-    if (rc == 0 && b->oom)
+    sbuf b = {0};
+    char vloc[SW_WHERE_MAX];
+    int rc = node_text(c, v, &b, 0);
+    if (rc == 0 && b.oom)
         rc = RW_ERROR(RW_ENOMEM, "out of memory");
     where(c, v, vloc, SW_WHERE_MAX);
+    if (rc == 0)
+        rc = task_add(s, t, key, b.s ? b.s : "", vloc);
+    free(b.s);
     return rc;
 }
 
@@ -311,14 +316,9 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         stride /= nv;
         for (size_t j = 0; j < nv; j++) {
             const yaml_node_t *item = yaml_document_get_node(c->doc, v->data.sequence.items.start[j]);
-            sbuf b = {0};
-            char vloc[SW_WHERE_MAX];
-            int rc = value_text(c, item, &b, vloc);
-            for (size_t t = 0; rc == 0 && t < total; t++)
+            for (size_t t = 0; t < total; t++)
                 if ((t / stride) % nv == j)
-                    rc = task_add(s, &s->tasks[t], scalar(k), b.s ? b.s : "", vloc);
-            free(b.s);
-            RW_CHECK(rc);
+                    RW_CHECK(task_set(c, s, &s->tasks[t], scalar(k), item));
         }
     }
     return 0;
@@ -352,13 +352,7 @@ static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
             const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
             const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
             RW_CHECK(check_pair_key(c, m->data.mapping.pairs.start, p, k, what));
-            sbuf b = {0};
-            char vloc[SW_WHERE_MAX];
-            int rc = value_text(c, v, &b, vloc);
-            if (rc == 0)
-                rc = task_add(s, &s->tasks[t], scalar(k), b.s ? b.s : "", vloc);
-            free(b.s);
-            RW_CHECK(rc);
+            RW_CHECK(task_set(c, s, &s->tasks[t], scalar(k), v));
         }
     }
     return 0;
