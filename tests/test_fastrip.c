@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "railwear/error.h"
+#include "railwear/exactroll.h"
 #include "railwear/fastrip.h"
 #include "railwear/kalker.h"
 #include "railwear/wearacc.h"
@@ -96,12 +97,17 @@ static void test_linear_limit(void **state)
     rw_fastsim_ws_free(ws);
 }
 
+/* Full sliding: |F| = mu N, the force along the exact solver's (exactroll.h; far
+ * beyond saturation that is the rigid slip, -(xi, eta) / |(xi, eta)|), and the
+ * friction power mu N V |creepage|. */
 static void test_full_slip(void **state)
 {
     (void)state;
     rw_fastsim_ws *ws = rw_fastsim_ws_new(40, 40);
+    rw_exactroll_ws *ex = rw_exactroll_ws_new(40, 40);
+    assert_non_null(ex);
     const double cr[4][3] = { { 0.05, 0, 0 }, { 0, -0.1, 0 }, { 0.03, 0.04, 0 }, { 0.05, 0, 0.3 } };
-    double worst = 0.0;
+    double worst = 0.0, worst_dir = 0.0;
     for (int c = 0; c < 4; c++) {
         rw_fastsim_input in = tractcurv(cr[c][0]);
         in.eta = cr[c][1];
@@ -112,17 +118,50 @@ static void test_full_slip(void **state)
         assert_close(F, muN, 2e-3, 0.0); /* with spin 0.3 / m: 0.9998 mu N */
         worst = fmax(worst, fabs(F / muN - 1.0));
         assert_true(out.slip_fraction > 0.97);
-        if (c < 3) { /* force along -(C11 xi, C22 eta) as FASTSIM with three flexibilities */
-            rw_kalker_cij C;
-            assert_int_equal(rw_kalker_coefficients(&C, in.a / in.b, in.nu), 0);
-            double ux = C.C11 * in.xi, uy = C.C22 * in.eta, un = hypot(ux, uy);
-            assert_close(out.Fx / F, -ux / un, 0.0, 5e-3);
-            assert_close(out.Fy / F, -uy / un, 0.0, 5e-3);
-            /* friction power -> mu N V |creepage| */
+        if (c < 3) {
+            rw_exactroll_input e = { in.a, in.b, in.G, in.nu, in.N, in.mu, in.xi, in.eta, 0.0, NULL, 0.0, 0 };
+            rw_exactroll_result r;
+            assert_int_equal(rw_exactroll_solve(ex, &e, &r), 0);
+            double Fe = hypot(r.Fx, r.Fy);
+            /* measured: within 1e-4 of the exact direction, which is the rigid slip's to 1e-4 */
+            assert_close(out.Fx / F, r.Fx / Fe, 0.0, 2e-3);
+            assert_close(out.Fy / F, r.Fy / Fe, 0.0, 2e-3);
+            assert_close(r.Fx / Fe, -in.xi / hypot(in.xi, in.eta), 0.0, 2e-3);
+            worst_dir = fmax(worst_dir, fmax(fabs(out.Fx / F - r.Fx / Fe), fabs(out.Fy / F - r.Fy / Fe)));
             assert_close(out.wear_total, muN * in.V * hypot(in.xi, in.eta), 0.01, 0.0);
         }
     }
-    print_message("fastrip: full slip |F|/(mu N) - 1: max %.2e\n", worst);
+    print_message("fastrip: full slip |F|/(mu N) - 1: max %.2e; direction vs exact: max %.1e\n", worst,
+                  worst_dir);
+    rw_exactroll_ws_free(ex);
+    rw_fastsim_ws_free(ws);
+}
+
+/* Lateral creepage with spin in full sliding, a/b = 0.3 (the flange's regime: the case
+ * where FASTSIM with three flexibilities misses most, -24 % on |F|,
+ * tools/bench/bench_fastsim_exact.c): |F| against the exact solver. */
+static void test_spin_full_slip(void **state)
+{
+    (void)state;
+    const double ab = 0.3, c = 6e-3, a = c * sqrt(ab), b = c / sqrt(ab), nu = 0.28;
+    rw_kalker_cij C;
+    assert_int_equal(rw_kalker_coefficients(&C, ab, nu), 0);
+    const double sat = 3.0 * 0.3 * 80e3 / (82e9 * a * b); /* 3 x mu N / (G a b) */
+    rw_fastsim_input in = { .a = a, .b = b, .G = 82e9, .nu = nu, .N = 80e3, .mu = 0.3, .V = 10.0,
+                            .eta = 0.6 * sat / C.C22, .phi = 0.8 * sat / (c * C.C23) };
+    rw_fastsim_ws *ws = rw_fastsim_ws_new(40, 40);
+    rw_exactroll_ws *ex = rw_exactroll_ws_new(40, 40);
+    assert_non_null(ex);
+    rw_fastsim_result out;
+    assert_int_equal(rw_fastrip_solve(ws, &in, &out), 0);
+    rw_exactroll_input e = { a, b, in.G, nu, in.N, in.mu, 0.0, in.eta, in.phi, NULL, 0.0, 0 };
+    rw_exactroll_result r;
+    assert_int_equal(rw_exactroll_solve(ex, &e, &r), 0);
+    double dF = hypot(out.Fx, out.Fy) / hypot(r.Fx, r.Fy) - 1.0;
+    print_message("fastrip: eta + spin, a/b 0.3, full slip: |F| %+.2f %% of exact (%.4f mu N)\n", 100.0 * dF,
+                  hypot(r.Fx, r.Fy) / (in.mu * in.N));
+    assert_true(fabs(dF) < 0.03); /* measured +1.4 % */
+    rw_exactroll_ws_free(ex);
     rw_fastsim_ws_free(ws);
 }
 
@@ -358,10 +397,11 @@ static void test_grid_convergence(void **state)
     for (int k = 1; k < 5; k++) {
         ef[k] = hypot(F[k][0] - F[0][0], F[k][1] - F[0][1]) / hypot(F[0][0], F[0][1]);
         em[k] = fabs(F[k][2] / F[0][2] - 1.0);
-        assert_true(em[k] < 0.01);
+        assert_true(em[k] < (k == 1 ? 0.015 : 0.002));
         assert_true(k == 1 || ef[k] < ef[k - 1]);
     }
-    /* measured |dF|/|F|: 2.1e-2, 1.1e-2, 5.3e-3, 1.9e-3 (first order, as FASTSIM) */
+    /* measured |dF|/|F|: 8.9e-3, 4.7e-3, 2.2e-3, 7.6e-4 (first order, as FASTSIM);
+     * |dMz/Mz|: 1.2e-2, 6.2e-4, 9.2e-4, 5.0e-4 */
     assert_true(ef[4] < 3e-3);
     print_message("fastrip: grid convergence vs 400x400, |dF|/|F| (dMz/Mz): 10: %.1e (%.1e), 20: %.1e "
                   "(%.1e), 40: %.1e (%.1e), 100: %.1e (%.1e)\n",
@@ -468,6 +508,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_linear_limit),
         cmocka_unit_test(test_full_slip),
+        cmocka_unit_test(test_spin_full_slip),
         cmocka_unit_test(test_exact_creep_curve),
         cmocka_unit_test(test_spin_example),
         cmocka_unit_test(test_cells),

@@ -16,19 +16,27 @@
  *  S4  adhesion zone x > 2 d_j - a_j (at the leading edge, half-length c_j = a_j - d_j):
  *      (px, py) = (mu p0 / a) (kappa (Sa - Sc), lambda Sa - lambda' Sc),
  *      Sa = sqrt(a_j^2 - x^2), Sc = sqrt(c_j^2 - (x - d_j)^2); stick, no slip.
- *  S5  slip zone (the rest of the strip): |p_t| = mu p_n in the direction FASTSIM (three
- *      flexibilities) finds there; slip speed V sqrt((x-d)^2 - c^2) |(xi_e, eta)| / d,
- *      antiparallel to p_t, xi_e the creepage of X_j (S1 inverted).
+ *  S5  slip zone (the rest of the strip): |p_t| = mu p_n in the direction FASTSIM finds
+ *      there; slip speed V sqrt((x-d)^2 - c^2) |(xi_e, eta)| / d, antiparallel to p_t,
+ *      xi_e the creepage of X_j (S1 inverted).
  *  S6  a strip without a root of S2 (spin beyond the strip theory) keeps FASTSIM's solution.
+ * FASTSIM for S5 and S6 runs with the one creepage-weighted flexibility (fastsim.h,
+ * RW_FASTSIM_FLEX_WEIGHTED): in sliding the traction follows the slip, and the weighted
+ * increment keeps the rigid slip's direction, where three flexibilities turn it to
+ * -(C11 xi, C22 eta + ...) (full sliding under lateral creepage and spin, a/b = 0.3:
+ * |F| -24 % against the exact solver with three, +1.4 % with the weighted one;
+ * tests/test_fastrip.c, tools/bench/bench_fastsim_exact.c).  The linear limit and the
+ * adhesion zones are the strip theory's (S4) and do not depend on it.
  * S1-S3 follow Sichani et al. as implemented in CONTACT (modif_fastrip), with two
  * differences: S2 is written so that it stays valid across |phi'| = 1 (CONTACT lets
  * the strip slide from |phi'| = 1 on), and lambda takes t where CONTACT takes d/a,
  * which is what S4 needs for zero slip in the adhesion zone; S5 puts the whole slip
  * zone on the bound (CONTACT keeps FASTSIM's tractions there; below full sliding
  * FASTSIM leaves part of it in adhesion: -10 % on Fx at xi = 4e-4 of T1, 40x40).
- * On CONTACT's spin example (T2, 200x200) CONTACT's lambda reproduces CONTACT's own
- * FaStrip here to 0.3 % (Fy) and 0.4 % (Mz); S3 moves Fy 5 % towards the exact
- * solution, which it then meets within 1 % (tests/test_fastrip.c).
+ * On CONTACT's spin example (T2, 200x200), with three-flexibility directions in the slip
+ * zone, CONTACT's lambda reproduced CONTACT's own FaStrip to 0.3 % (Fy) and 0.4 % (Mz),
+ * and S3 moved Fy 5 % towards the exact solution; as built, FaStrip meets the exact Fy
+ * and Mz there within 0.21 % and 0.19 % (tests/test_fastrip.c).
  *
  * DISCRETISATION: the grid of fastsim.h.  S4 is sampled at the cell centres but
  * for the cell at the trailing end of a near-linear adhesion zone (d < 3 dx),

@@ -1,7 +1,7 @@
 /* railwear — FaStrip on the contact-ellipse grid (Sichani, Enblom, Berg 2016).
  * Conventions and grid: fastsim.h; the model and its equations S1-S6: fastrip.h.
  *
- * FASTSIM (three flexibilities, elliptic bound) runs first on the whole patch;
+ * FASTSIM (weighted flexibility, elliptic bound) runs first on the whole patch;
  * each strip then takes the strip-theory traction over its adhesion zone (S4) and
  * the bound, in FASTSIM's direction, over its slip zone (S5), and the patch sums
  * are corrected by the changes.  The strip pass has no recursion along x: it runs
@@ -386,12 +386,12 @@ int rw_fastrip_solve(rw_fastsim_ws *ws, const rw_fastsim_input *in, rw_fastsim_r
     RW_CHECK(check_input(in));
     double C[3];
     RW_CHECK(coefficients(in, C));
-    rw_fastsim_input f = *in; /* FASTSIM: three flexibilities, elliptic bound, Coulomb */
+    rw_fastsim_input f = *in; /* FASTSIM: weighted flexibility (S5), elliptic bound, Coulomb */
     f.C11 = C[0];
     f.C22 = C[1];
     f.C23 = C[2];
     f.bound = RW_FASTSIM_ELLIPTIC;
-    f.flex = RW_FASTSIM_FLEX_THREE;
+    f.flex = RW_FASTSIM_FLEX_WEIGHTED;
     f.friction = NULL;
     RW_CHECK(rw_fastsim_solve(ws, &f, out));
     const double mp0 = in->mu * 3.0 * in->N / (2.0 * M_PI * in->a * in->b);
