@@ -273,6 +273,16 @@ static int task_set(const sw_ctx *c, rw_sweep *s, sw_task *t, const char *key, c
     return rc;
 }
 
+/* Pairs of a mapping, items of a sequence (0 for a scalar). */
+static size_t node_len(const yaml_node_t *n)
+{
+    if (n->type == YAML_MAPPING_NODE)
+        return (size_t)(n->data.mapping.pairs.top - n->data.mapping.pairs.start);
+    if (n->type == YAML_SEQUENCE_NODE)
+        return (size_t)(n->data.sequence.items.top - n->data.sequence.items.start);
+    return 0;
+}
+
 /* grid: {key: [values...], ...} -> Cartesian product, last key fastest. */
 static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
 {
@@ -281,7 +291,7 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
     if (g->type != YAML_MAPPING_NODE)
         return RW_ERROR(RW_EINPUT, "%s: grid: expected a mapping of key.path: [values...], got %s", loc,
                         node_kind(g));
-    size_t nk = (size_t)(g->data.mapping.pairs.top - g->data.mapping.pairs.start);
+    size_t nk = node_len(g);
     if (nk == 0)
         return RW_ERROR(RW_EINPUT, "%s: grid: no keys (give at least one key.path: [values...])", loc);
     size_t total = 1;
@@ -294,7 +304,7 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         if (v->type != YAML_SEQUENCE_NODE)
             return RW_ERROR(RW_EINPUT, "%s: grid: %s: expected a list of values like [0.3, 0.4], got %s", loc,
                             scalar(k), node_kind(v));
-        size_t nv = (size_t)(v->data.sequence.items.top - v->data.sequence.items.start);
+        size_t nv = node_len(v);
         if (nv == 0)
             return RW_ERROR(RW_EINPUT, "%s: grid: %s: the list of values is empty", loc, scalar(k));
         if (total > SW_MAX_TASKS / nv)
@@ -312,7 +322,7 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         const yaml_node_pair_t *p = &g->data.mapping.pairs.start[i];
         const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
         const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
-        size_t nv = (size_t)(v->data.sequence.items.top - v->data.sequence.items.start);
+        size_t nv = node_len(v);
         stride /= nv;
         for (size_t j = 0; j < nv; j++) {
             const yaml_node_t *item = yaml_document_get_node(c->doc, v->data.sequence.items.start[j]);
@@ -332,7 +342,7 @@ static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
     if (l->type != YAML_SEQUENCE_NODE)
         return RW_ERROR(RW_EINPUT, "%s: tasks: expected a list of mappings {key.path: value, ...}, got %s", loc,
                         node_kind(l));
-    size_t n = (size_t)(l->data.sequence.items.top - l->data.sequence.items.start);
+    size_t n = node_len(l);
     if (n == 0)
         return RW_ERROR(RW_EINPUT, "%s: tasks: the list is empty", loc);
     if (n > SW_MAX_TASKS)
