@@ -237,6 +237,7 @@ static int use_direction(rw_campaign *cp, int d)
     cp->line = cp->dir[d].line;
     cp->seg_bounds = cp->dir[d].seg_bounds;
     cp->seg_vert = cp->dir[d].seg_vert;
+    cp->seg_rec = cp->dir[d].seg_rec;
     return refresh_geometry(cp);
 }
 
@@ -285,18 +286,18 @@ static int segment_bounds(rw_campaign *cp)
     int n = cp->c->dynamics.segments > 1 ? cp->c->dynamics.segments : 1;
     cp->nseg = n;
     cp->seg_dyn = calloc((size_t)n, sizeof *cp->seg_dyn);
-    cp->seg_rec = calloc((size_t)n, sizeof *cp->seg_rec);
-    if (!cp->seg_dyn || !cp->seg_rec)
+    if (!cp->seg_dyn)
         return RW_ERROR(RW_ENOMEM, "out of memory");
-    if (cp->c->campaign.wear_substeps > 1)
-        for (int k = 0; k < n; k++)
-            RW_CHECK(rw_dyn_record_new(&cp->seg_rec[k]));
     for (int d = 0; d < cp->ndir; d++) {
         rw_campaign_dir *dr = &cp->dir[d];
         dr->seg_vert = calloc((size_t)n, sizeof *dr->seg_vert);
         dr->seg_bounds = calloc((size_t)n + 1, sizeof *dr->seg_bounds);
-        if (!dr->seg_vert || !dr->seg_bounds)
+        dr->seg_rec = calloc((size_t)n, sizeof *dr->seg_rec);
+        if (!dr->seg_vert || !dr->seg_bounds || !dr->seg_rec)
             return RW_ERROR(RW_ENOMEM, "out of memory");
+        if (cp->c->campaign.wear_substeps > 1)
+            for (int k = 0; k < n; k++)
+                RW_CHECK(rw_dyn_record_new(&dr->seg_rec[k]));
         /* the return trip covers the same stretch of track, from its far end */
         double s1 = d == 0 ? cp->line_length : rw_line_length(dr->line);
         RW_CHECK(cut_at_stations(cp, dr->line, s1 - cp->line_length, s1, dr->seg_bounds));
@@ -526,17 +527,16 @@ static int run_segments(rw_campaign *cp, const rw_safety_run_info *info, const r
 static void campaign_free(rw_campaign *cp)
 {
     rw_eta_free(&cp->eta);
-    for (int k = 0; k < cp->nseg; k++) {
+    for (int k = 0; k < cp->nseg; k++)
         rw_dynamics_free(cp->seg_dyn[k]);
-        if (cp->seg_rec)
-            rw_dyn_record_free(cp->seg_rec[k]);
-    }
     free(cp->seg_dyn);
-    free(cp->seg_rec);
     for (int d = 0; d < 2; d++) {
         rw_campaign_dir *dr = &cp->dir[d];
         for (int k = 0; k < cp->nseg && dr->seg_vert; k++)
             rw_vertical_free(dr->seg_vert[k]);
+        for (int k = 0; k < cp->nseg && dr->seg_rec; k++)
+            rw_dyn_record_free(dr->seg_rec[k]);
+        free(dr->seg_rec);
         free(dr->seg_vert);
         free(dr->seg_bounds);
         free(dr->wheel_of);
@@ -586,9 +586,6 @@ static int setup_directions(rw_campaign *cp)
 {
     const rw_case *c = cp->c;
     cp->ndir = c->campaign.operation == RW_OPERATION_SHUTTLE ? 2 : 1;
-    if (cp->ndir > 1 && c->campaign.wear_substeps > 1)
-        return RW_ERROR(RW_EINPUT, "campaign.operation: shuttle runs with one profile update per run "
-                                   "(campaign.wear_substeps = %d must be 1)", c->campaign.wear_substeps);
     if (cp->ndir > 1 && c->thermal.enabled)
         return RW_ERROR(RW_EINPUT, "campaign.operation: shuttle does not carry the tread temperature over the "
                                    "return trip (thermal.enabled must be false, or operation one_way)");
@@ -818,6 +815,13 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, cons
         cp->pass_done = cp->ndir - 1 - d;
         if (cp->ndir > 1)
             rc = use_direction(cp, d);
+        /* a dynamics run of a step with wear sub-steps records its samples for the replays
+           of this direction (use_direction makes fresh integrators) */
+        for (int k = 0; k < cp->nseg && rc == 0 && !pass->replay; k++)
+            if (cp->seg_rec[k]) {
+                rw_dyn_record_clear(cp->seg_rec[k]);
+                rw_dynamics_set_record(cp->seg_dyn[k], cp->seg_rec[k]);
+            }
         /* one run over the whole line: every rail section is passed once (wearacc.h) */
         for (int w = 0; w < cp->nwheels && rc == 0; w++)
             rc = rw_wearacc_begin_case(cp->acc[w], 1.0 / cp->ndir, cp->line_length);
@@ -981,11 +985,6 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
     double part = c->campaign.wheel_step_depth / nsub;
     rec->km_step = 0;
     rec->nsub = 0;
-    for (int k = 0; k < cp->nseg; k++)
-        if (cp->seg_rec[k]) {
-            rw_dyn_record_clear(cp->seg_rec[k]);
-            rw_dynamics_set_record(cp->seg_dyn[k], cp->seg_rec[k]);
-        }
     for (int j = 0; j < nsub; j++) {
         line_pass pass = dynamics_pass;
         if (j > 0) {

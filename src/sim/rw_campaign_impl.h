@@ -70,6 +70,8 @@ typedef struct rw_campaign_dir {
     double *seg_bounds;        /* nseg + 1 positions along this direction's line, m */
     struct rw_vertical **seg_vert; /* per segment: dynamic wheel loads (vertical.h), or NULL */
     int *wheel_of;             /* per wheel place (2 pair + side) on this trip: the physical wheel */
+    struct rw_dyn_record **seg_rec; /* per segment: kinematic record of this trip's run
+                                       (wear_substeps > 1), or NULL */
 } rw_campaign_dir;
 
 typedef struct rw_campaign {
@@ -96,7 +98,7 @@ typedef struct rw_campaign {
     rw_dynamics *dyn;          /* the run's integrator (segment 1 when the run is cut) */
     int nseg;                  /* dynamics.segments: independent runs along the line */
     rw_dynamics **seg_dyn;     /* nseg integrators (seg_dyn[0] == dyn) */
-    rw_dyn_record **seg_rec;   /* per segment: kinematic record of the run (wear_substeps > 1), or NULL */
+    rw_dyn_record **seg_rec;   /* dir[cur].seg_rec */
     int replaying;             /* the states come from a replay (no histogram, indices, states file) */
     struct rw_vertical **seg_vert; /* dir[cur].seg_vert */
     double *seg_bounds;        /* dir[cur].seg_bounds */

@@ -38,8 +38,30 @@ for side in ("left", "right"):
 ok &= sh["leading_left"] < 0.75 * one["leading_left"]
 sys.exit(0 if ok else 1)
 PY
+# wear sub-steps with two-way running: each trip keeps its own record for the replays;
+# the first part is the step's dynamics run, so it ends at half the one-part step's km;
+# the wheels of pairs k and 7 - k wear alike within 10 % (measured <= 6 %, the replays
+# amplify 1e-5 differences of the profiles, docs/dynamics.md; a trip replaying the other
+# trip's record gives 20 - 37 %)
+"$rw" "${args[@]}" --set campaign.operation=shuttle --set campaign.wear_substeps=2 --out "$tmp/sub" \
+    config/ci/diagnose_base.yaml >"$tmp/sub.log" 2>&1 || { fail "shuttle with wear sub-steps"; cat "$tmp/sub.log"; }
+python3 - "$tmp/sh" "$tmp/sub" <<'PY' || fails=$((fails + 1))
+import csv, json, sys
+km = json.load(open(sys.argv[1] + "/summary.json"))["steps"][0]["km_step"]
+rows = [r for r in csv.reader(l for l in open(sys.argv[2] + "/steps/r01_w01/substeps.csv") if not l.startswith("#"))]
+parts = [float(r[1]) for r in rows[1:]]
+print(f"shuttle, 2 wear sub-steps: parts end at {parts} km; one-part step {km:.6f} km")
+ok = len(parts) == 2 and abs(parts[0] / (0.5 * km) - 1) < 1e-6 and parts[1] > parts[0]
+rows = list(csv.reader(l for l in open(sys.argv[2] + "/steps/r01_w01/wear.csv") if not l.startswith("#")))
+h, data = rows[0], [[float(x) for x in r] for r in rows[1:]]
+area = {c[5:-3]: sum(r[i] for r in data) for i, c in enumerate(h) if c.startswith("wear_")}
+name = lambda k, side: ("leading" if k == 1 else f"pair{k}") + "_" + side
+worst = max(abs(area[name(k, s)] / area[name(7 - k, s)] - 1) for s in ("left", "right") for k in range(1, 4))
+print(f"shuttle, 2 wear sub-steps: pairs k and 7 - k differ by at most {100 * worst:.1f} %")
+sys.exit(0 if ok and worst < 0.10 else 1)
+PY
 # shuttle with options it cannot run with: input errors naming the key
-for bad in "campaign.wear_substeps=2" "thermal.enabled=true"; do
+for bad in "thermal.enabled=true"; do
     "$rw" --quiet --set campaign.operation=shuttle --set "$bad" --out "$tmp/bad" config/ci/diagnose_base.yaml \
         >"$tmp/bad.log" 2>&1
     rc=$?
