@@ -941,9 +941,12 @@ def vietnam(out_root, case):
     out.append("|---|---|---|---|---|---|---|---|---|---|")
     lin0 = None
     lins = []
+    hunts = []  # (step, km/h) where the perturbation runs found a critical speed in the bracket
     for st in st1:
         w = st["wheels"][wheel]
         i = st.get("indices") or {}
+        if num(i.get("critical_speed_kmh")) and not i.get("critical_speed_above_bracket"):
+            hunts.append((st["wheel_step"], i["critical_speed_kmh"]))
         con = {c["amplitude_mm"]: c["tan_gamma_e"] for c in i.get("conicity", [])}
         lin = i.get("critical_speed_linear_kmh")
         if lin0 is None:
@@ -988,12 +991,23 @@ def vietnam(out_root, case):
                "range and the location compare.  The steps remove 0.1 mm where the step's wear is deepest, and "
                "the contact moves on the worn tread, so the cumulative maximum grows more slowly than the steps.")
     if changes:
-        out.append(f"- **Critical speed.** The linear estimate changes by {changes[0]:+.0f} % after the first step and "
+        c0, later = changes[0], changes[1:] or changes[:1]
+        early = "within 003's range" if 3 <= c0 <= 5 else ("a rise, smaller than 003's" if 0 < c0 < 3 else
+                                                          ("a rise, larger than 003's" if c0 > 5 else "no rise"))
+        fall = ("with a fall of the size of 003's" if min(later) <= -10 else
+                f"without 003's later fall (the later steps stay between {min(later):+.0f} and {max(later):+.0f} %)")
+        out.append(f"- **Critical speed.** The linear estimate changes by {c0:+.0f} % after the first step and "
                    f"ranges {min(changes):+.0f} … {max(changes):+.0f} % of the new value over the run (003: +3–5 % early, "
-                   "then −10–15 %): the same direction early, but larger and without the later fall within "
-                   "these steps.  The two methods disagree on the level: the perturbation runs (3 mm initial "
-                   "offset of every wheelset) decay at every speed up to 720 km/h on every profile, while the "
-                   "linear estimate of the leading bogie (equivalent conicity at 3 mm) is finite; the 1 mm "
+                   f"then −10–15 %): early {early}, {fall}.  The two methods disagree on the level: the perturbation runs (3 mm "
+                   "initial offset of every wheelset) " + (
+                       "decay at every speed up to 720 km/h on every profile" if not hunts else
+                       "find the vehicle hunting at " + ", ".join(f"{v:.0f} km/h on the profiles of step {k}"
+                                                                   for k, v in hunts) +
+                       (f" (the lowest {'below' if min(v for _, v in hunts) < 350 else 'above'} the 350 km/h the "
+                        "case runs at) and decaying up to 720 km/h on the others")) +
+                   ", while the linear estimate of the leading bogie (equivalent conicity at 3 mm) is "
+                   f"{min(l for _, l in lins if num(l)):.0f}–{max(l for _, l in lins if num(l)):.0f} km/h on every "
+                   "profile; the 1 mm "
                    "conicity swings from step to step (table), which the linearisation at 3 mm does not see.  "
                    "003 uses an elastic straight track with "
                    "irregularities (its Figure 13); here the track is rigid and smooth.")
@@ -1007,7 +1021,7 @@ def vietnam(out_root, case):
     if changes:
         sm.append(("Vietnam HSR (003)", "critical speed change (linear)", "+3…5 %, then −10…15 %",
                    f"{changes[0]:+.0f} %, then {min(changes):+.0f} … {max(changes):+.0f} %",
-                   "rise as in 003 but larger; no fall" if min(changes) > -5 else "rise and fall", None))
+                   f"early {early}; " + ("a fall as in 003" if min(later) <= -10 else "no fall to −10 %"), None))
     return "\n".join(out), sm
 
 
