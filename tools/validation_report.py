@@ -1004,7 +1004,11 @@ def vietnam(out_root, case):
                        "find the vehicle hunting at " + ", ".join(f"{v:.0f} km/h on the profiles of step {k}"
                                                                    for k, v in hunts) +
                        (f" (the lowest {'below' if min(v for _, v in hunts) < 350 else 'above'} the 350 km/h the "
-                        "case runs at) and decaying up to 720 km/h on the others")) +
+                        "case runs at) and decaying up to 720 km/h on the others; before the running resistance "
+                        "became the train's, this car's own 81.5 kN at 350 km/h on its four axles saturated the "
+                        "longitudinal creep and the runs decayed up to 720 km/h on every profile, and with no "
+                        "resistance at all the new-wheel speed is 280 km/h, so the hunting is the assumed "
+                        "vehicle's (dampers and geometry not in 003)")) +
                    ", while the linear estimate of the leading bogie (equivalent conicity at 3 mm) is "
                    f"{min(l for _, l in lins if num(l)):.0f}–{max(l for _, l in lins if num(l)):.0f} km/h on every "
                    "profile; the 1 mm "
