@@ -813,8 +813,12 @@ static int accumulate(rw_campaign *cp, rw_step_record *rec, double ambient, cons
     int rc = 0;
     for (int d = cp->ndir - 1; d >= 0 && rc == 0; d--) {
         cp->pass_done = cp->ndir - 1 - d;
+        /* the geometry of this pass's profiles: a shuttle's trip makes fresh tables and
+           integrators for its direction; one way, a replay refreshes the tables only */
         if (cp->ndir > 1)
             rc = use_direction(cp, d);
+        else if (pass->replay)
+            rc = refresh_tables(cp);
         /* a dynamics run of a step with wear sub-steps records its samples for the replays
            of this direction (use_direction makes fresh integrators) */
         for (int k = 0; k < cp->nseg && rc == 0 && !pass->replay; k++)
@@ -990,7 +994,6 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
         if (j > 0) {
             /* a flange worn by j parts along its normal (>= 29 deg) moves the pair by at
                most j part / sin(29 deg) ~ 2.1 j part: bound 3 j part */
-            RW_CHECK(refresh_tables(cp));
             pass.replay = 1;
             pass.max_shift = 3.0 * part * j;
         }

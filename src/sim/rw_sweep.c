@@ -257,9 +257,11 @@ static int check_pair_key(const sw_ctx *c, const yaml_node_pair_t *start, const 
     return 0;
 }
 
-/* Set key to the text of the value node v on task t (the value's place kept for
- * messages). */
-static int task_set(const sw_ctx *c, rw_sweep *s, sw_task *t, const char *key, const yaml_node_t *v)
+/* Set key to the text of the value node v on every task t with (t / stride) % nv == j
+ * (one task t: stride 1, nv the task count, j = t); the text is rendered once and the
+ * value's place kept for messages. */
+static int tasks_set(const sw_ctx *c, rw_sweep *s, const char *key, const yaml_node_t *v, size_t stride, size_t nv,
+                     size_t j)
 {
     sbuf b = {0};
     char vloc[SW_WHERE_MAX];
@@ -267,8 +269,9 @@ static int task_set(const sw_ctx *c, rw_sweep *s, sw_task *t, const char *key, c
     if (rc == 0 && b.oom)
         rc = RW_ERROR(RW_ENOMEM, "out of memory");
     where(c, v, vloc, SW_WHERE_MAX);
-    if (rc == 0)
-        rc = task_add(s, t, key, b.s ? b.s : "", vloc);
+    for (size_t base = j * stride; rc == 0 && base < s->ntasks; base += stride * nv)
+        for (size_t t = base; rc == 0 && t < base + stride && t < s->ntasks; t++)
+            rc = task_add(s, &s->tasks[t], key, b.s ? b.s : "", vloc);
     free(b.s);
     return rc;
 }
@@ -326,9 +329,7 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
         stride /= nv;
         for (size_t j = 0; j < nv; j++) {
             const yaml_node_t *item = yaml_document_get_node(c->doc, v->data.sequence.items.start[j]);
-            for (size_t t = 0; t < total; t++)
-                if ((t / stride) % nv == j)
-                    RW_CHECK(task_set(c, s, &s->tasks[t], scalar(k), item));
+            RW_CHECK(tasks_set(c, s, scalar(k), item, stride, nv, j));
         }
     }
     return 0;
@@ -362,7 +363,7 @@ static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
             const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
             const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
             RW_CHECK(check_pair_key(c, m->data.mapping.pairs.start, p, k, what));
-            RW_CHECK(task_set(c, s, &s->tasks[t], scalar(k), v));
+            RW_CHECK(tasks_set(c, s, scalar(k), v, 1, s->ntasks, t));
         }
     }
     return 0;
