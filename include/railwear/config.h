@@ -68,6 +68,11 @@ typedef struct rw_cfg_schema {
 
 #define RW_CFG_NKEYS(arr) (sizeof(arr) / sizeof((arr)[0]))
 
+/* A schema: its name, the struct it fills, its key table and its cross-field check
+ * (or NULL). */
+#define RW_CFG_SCHEMA(name_, type_, keys_, validate_)                                           \
+    {.name = name_, .size = sizeof(type_), .keys = keys_, .nkeys = RW_CFG_NKEYS(keys_), .validate = validate_}
+
 /* One --set override: "key.path=value" (value parsed as YAML scalar or flow). */
 typedef struct rw_cfg_override {
     const char *path;   /* "vehicle.wheel_radius" or "line.sections[2].radius" */

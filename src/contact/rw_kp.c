@@ -28,8 +28,7 @@ static const rw_cfg_key contact_keys[] = {
      .help = "a hump of the gap this high above the minimum beyond it separates two patches"},
 };
 #undef OO
-const rw_cfg_schema rw_contact_schema = {.name = "contact", .size = sizeof(rw_contact_options),
-                                         .keys = contact_keys, .nkeys = RW_CFG_NKEYS(contact_keys)};
+const rw_cfg_schema rw_contact_schema = RW_CFG_SCHEMA("contact", rw_contact_options, contact_keys, NULL);
 
 rw_kp_patch *rw_kp_patch_new(int cap)
 {

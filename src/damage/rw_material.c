@@ -54,9 +54,8 @@ static const rw_cfg_key material_keys[] = {
      .help = "wear law of this body"},
 };
 
-const rw_cfg_schema rw_material_schema = {.name = "material", .size = sizeof(rw_material),
-                                          .keys = material_keys, .nkeys = RW_CFG_NKEYS(material_keys),
-                                          .validate = material_validate};
+const rw_cfg_schema rw_material_schema = RW_CFG_SCHEMA("material", rw_material,
+                                                       material_keys, material_validate);
 
 int rw_material_load(const char *path, rw_material *out)
 {

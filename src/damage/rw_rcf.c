@@ -222,8 +222,7 @@ static const rw_cfg_key rcf_keys[] = {
     {.name = "crack_ratio", .type = RW_CFG_DOUBLE, .def = "9", .min = 0.1, .max = 1000,
      .offset = offsetof(rw_rcf_law, crack_ratio), .help = "f = crack length / crack depth (004 eq. 12)"},
 };
-const rw_cfg_schema rw_rcf_law_schema = {.name = "rcf", .size = sizeof(rw_rcf_law), .keys = rcf_keys,
-                                         .nkeys = RW_CFG_NKEYS(rcf_keys)};
+const rw_cfg_schema rw_rcf_law_schema = RW_CFG_SCHEMA("rcf", rw_rcf_law, rcf_keys, NULL);
 
 /* ---- wheel zones ----------------------------------------------------------------------- */
 

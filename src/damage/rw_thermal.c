@@ -40,8 +40,7 @@ static const rw_cfg_key block_keys[] = {
     {.name = "count", .type = RW_CFG_INT, .def = "2", .min = 1, .max = 8, .offset = BO(count),
      .help = "blocks per wheel (001: 2, clasp)"},
 };
-const rw_cfg_schema rw_brake_block_schema = {.name = "brake_block", .size = sizeof(rw_brake_block),
-                                             .keys = block_keys, .nkeys = RW_CFG_NKEYS(block_keys)};
+const rw_cfg_schema rw_brake_block_schema = RW_CFG_SCHEMA("brake_block", rw_brake_block, block_keys, NULL);
 
 #define GO(f) offsetof(rw_thermal_grid, f)
 static const rw_cfg_key grid_keys[] = {
@@ -56,8 +55,7 @@ static const rw_cfg_key grid_keys[] = {
     {.name = "max_dt", .type = RW_CFG_DOUBLE, .unit = "s", .def = "0.05", .min = 1e-6, .max = 100,
      .offset = GO(max_dt), .help = "largest sub-step"},
 };
-const rw_cfg_schema rw_thermal_grid_schema = {.name = "thermal_grid", .size = sizeof(rw_thermal_grid),
-                                              .keys = grid_keys, .nkeys = RW_CFG_NKEYS(grid_keys)};
+const rw_cfg_schema rw_thermal_grid_schema = RW_CFG_SCHEMA("thermal_grid", rw_thermal_grid, grid_keys, NULL);
 
 #define TO(f) offsetof(rw_thermal_params, f)
 static const rw_cfg_key thermal_keys[] = {
@@ -111,8 +109,7 @@ static const rw_cfg_key thermal_keys[] = {
     {.name = "grid", .type = RW_CFG_SECTION, .sub = &rw_thermal_grid_schema, .offset = TO(grid),
      .help = "1-D conduction grid under the tread"},
 };
-const rw_cfg_schema rw_thermal_schema = {.name = "thermal", .size = sizeof(rw_thermal_params),
-                                         .keys = thermal_keys, .nkeys = RW_CFG_NKEYS(thermal_keys)};
+const rw_cfg_schema rw_thermal_schema = RW_CFG_SCHEMA("thermal", rw_thermal_params, thermal_keys, NULL);
 
 void rw_thermal_params_default(rw_thermal_params *out)
 {

@@ -32,8 +32,7 @@ static const rw_cfg_key update_keys[] = {
     {.name = "scale_on_raw", .type = RW_CFG_BOOL, .def = "false", .offset = offsetof(rw_update_options, scale_on_raw),
      .help = "take max(Delta) of the raw distribution (002 eq. 28 as printed) instead of the smoothed one"},
 };
-const rw_cfg_schema rw_update_schema = {.name = "update", .size = sizeof(rw_update_options),
-                                        .keys = update_keys, .nkeys = RW_CFG_NKEYS(update_keys)};
+const rw_cfg_schema rw_update_schema = RW_CFG_SCHEMA("update", rw_update_options, update_keys, NULL);
 
 static double vmax(const double *v, size_t n)
 {

@@ -337,8 +337,7 @@ static const rw_cfg_key usfd_keys[] = {
      .offset = offsetof(rw_wearlaw_usfd, c3),
      .help = "catastrophic offset: 4723 keeps K_w continuous (001); 002/004 print 4778.7"},
 };
-static const rw_cfg_schema usfd_schema = {
-    .name = "usfd", .size = sizeof(rw_wearlaw_usfd), .keys = usfd_keys, .nkeys = RW_CFG_NKEYS(usfd_keys)};
+static const rw_cfg_schema usfd_schema = RW_CFG_SCHEMA("usfd", rw_wearlaw_usfd, usfd_keys, NULL);
 
 static const char *const hr_form_names[] = {"wheel", "rail", NULL};
 
@@ -368,8 +367,7 @@ static const rw_cfg_key hrtemp_keys[] = {
     {.name = "t_ref", .type = RW_CFG_DOUBLE, .unit = "degC", .def = "20",
      .offset = offsetof(rw_wearlaw_hrtemp, t_ref), .help = "reference temperature of f(T)"},
 };
-static const rw_cfg_schema hrtemp_schema = {.name = "hr_temp", .size = sizeof(rw_wearlaw_hrtemp),
-                                            .keys = hrtemp_keys, .nkeys = RW_CFG_NKEYS(hrtemp_keys)};
+static const rw_cfg_schema hrtemp_schema = RW_CFG_SCHEMA("hr_temp", rw_wearlaw_hrtemp, hrtemp_keys, NULL);
 
 static const rw_cfg_key archard_keys[] = {
     {.name = "k", .type = RW_CFG_DOUBLE, .def = "1e-3", .min = 0, .max = 1,
@@ -378,8 +376,7 @@ static const rw_cfg_key archard_keys[] = {
      .min = 1, .max = 20000, .offset = offsetof(rw_wearlaw_archard, hardness),
      .help = "hardness H (003: 2943 MPa ~ 300 HB)"},
 };
-static const rw_cfg_schema archard_schema = {.name = "archard", .size = sizeof(rw_wearlaw_archard),
-                                             .keys = archard_keys, .nkeys = RW_CFG_NKEYS(archard_keys)};
+static const rw_cfg_schema archard_schema = RW_CFG_SCHEMA("archard", rw_wearlaw_archard, archard_keys, NULL);
 
 static const rw_cfg_key wearlaw_keys[] = {
     {.name = "law", .type = RW_CFG_ENUM, .def = "usfd", .enum_names = rw_wearlaw_names,
@@ -391,8 +388,7 @@ static const rw_cfg_key wearlaw_keys[] = {
     {.name = "archard", .type = RW_CFG_SECTION, .sub = &archard_schema,
      .offset = offsetof(rw_wearlaw_params, archard), .help = "Archard constants (003)"},
 };
-const rw_cfg_schema rw_wearlaw_schema = {.name = "wear", .size = sizeof(rw_wearlaw_params),
-                                         .keys = wearlaw_keys, .nkeys = RW_CFG_NKEYS(wearlaw_keys)};
+const rw_cfg_schema rw_wearlaw_schema = RW_CFG_SCHEMA("wear", rw_wearlaw_params, wearlaw_keys, NULL);
 
 /* ---- temperature schedule ----------------------------------------------------------- */
 
@@ -421,9 +417,8 @@ static const rw_cfg_key tsched_keys[] = {
      .count_offset = offsetof(rw_temperature_schedule, ntemperature),
      .help = "ambient temperature of each period"},
 };
-const rw_cfg_schema rw_temperature_schedule_schema = {
-    .name = "temperature_schedule", .size = sizeof(rw_temperature_schedule), .keys = tsched_keys,
-    .nkeys = RW_CFG_NKEYS(tsched_keys), .validate = tsched_validate};
+const rw_cfg_schema rw_temperature_schedule_schema = RW_CFG_SCHEMA("temperature_schedule", rw_temperature_schedule,
+                                                                   tsched_keys, tsched_validate);
 
 double rw_temperature_schedule_at(const rw_temperature_schedule *s, double x, double fallback)
 {

@@ -175,8 +175,7 @@ static const rw_cfg_key config_keys[] = {
              "(results depend on this number, not on the thread count)"},
 };
 
-const rw_cfg_schema rw_dyn_config_schema = {
-    .name = "dynamics", .size = sizeof(rw_dyn_config), .keys = config_keys, .nkeys = RW_CFG_NKEYS(config_keys)};
+const rw_cfg_schema rw_dyn_config_schema = RW_CFG_SCHEMA("dynamics", rw_dyn_config, config_keys, NULL);
 
 /* ---- geometry sources ---------------------------------------------------------------- */
 

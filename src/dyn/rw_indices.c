@@ -832,11 +832,8 @@ static int indices_validate(void *obj, const char *where)
     return 0;
 }
 
-const rw_cfg_schema rw_indices_schema = {.name = "indices",
-                                         .size = sizeof(rw_indices_config),
-                                         .keys = indices_keys,
-                                         .nkeys = RW_CFG_NKEYS(indices_keys),
-                                         .validate = indices_validate};
+const rw_cfg_schema rw_indices_schema = RW_CFG_SCHEMA("indices", rw_indices_config,
+                                                      indices_keys, indices_validate);
 
 int rw_indices_options_from_config(rw_indices_options *out, const rw_indices_config *cfg)
 {
@@ -1071,15 +1068,46 @@ void rw_step_indices_json(rw_json *j, const rw_step_indices *s)
 
 /* ---- forecast ----------------------------------------------------------------------- */
 
-const char *const rw_forecast_names[RW_FC_NQ] = {"Sh", "Sd", "qR", "Hb", "Lbe", "Qr", "crack",
-                                                 "critical_speed", "conicity", "nadal_ratio"};
+/* One row per forecast quantity: enum, schema id, key, unit, factor from the file's unit
+ * to SI, factor from SI to the report's unit, default enabled / min / max, what it is,
+ * and the help of its section. */
+#define FC_QUANTITIES(X)                                                                                  \
+    X(RW_FC_SH, fc_sh, "Sh", "mm", 1e-3, 1e3, "true", "0", "36", "flange height Sh (EN 15313)",          \
+      "flange height limits")                                                                           \
+    X(RW_FC_SD, fc_sd, "Sd", "mm", 1e-3, 1e3, "true", "22", "33",                                       \
+      "flange thickness Sd (EN 15313; national 20)", "flange thickness limits")                         \
+    X(RW_FC_QR, fc_qr, "qR", "mm", 1e-3, 1e3, "true", "6.5", "0", "flange slope qR (EN 15313)",         \
+      "flange slope limits")                                                                            \
+    X(RW_FC_HB, fc_hb, "Hb", "mm", 1e-3, 1e3, "false", "0", "0", "tram flange height Hb",               \
+      "tram flange height limits")                                                                      \
+    X(RW_FC_LBE, fc_lbe, "Lbe", "mm", 1e-3, 1e3, "false", "0", "0", "tram flange width Lbe",            \
+      "tram flange width limits")                                                                       \
+    X(RW_FC_QRT, fc_qrt, "Qr", "mm", 1e-3, 1e3, "false", "0", "0", "tram flange slope Qr",              \
+      "tram flange slope limits")                                                                       \
+    X(RW_FC_CRACK, fc_crack, "crack", "mm", 1e-3, 1e3, "false", "0", "0", "crack depth",                \
+      "crack depth limits")                                                                             \
+    X(RW_FC_VCRIT, fc_vcrit, "critical_speed", "km/h", 1.0 / 3.6, 3.6, "false", "0", "0",               \
+      "critical speed", "critical speed limits")                                                        \
+    X(RW_FC_CONICITY, fc_con, "conicity", "-", 1.0, 1.0, "false", "0", "0", "equivalent conicity",      \
+      "equivalent conicity limits")                                                                     \
+    X(RW_FC_NADAL, fc_nadal, "nadal_ratio", "-", 1.0, 1.0, "false", "0", "0", "Y/Q over the Nadal limit", \
+      "Y/Q over Nadal limit")
 
-/* report unit of each quantity (for JSON/Markdown) and its factor from SI */
-static const char *const fc_unit[RW_FC_NQ] = {"mm", "mm", "mm", "mm", "mm", "mm", "mm", "km/h", "-", "-"};
-static const double fc_scale[RW_FC_NQ] = {1e3, 1e3, 1e3, 1e3, 1e3, 1e3, 1e3, 3.6, 1.0, 1.0};
+#define FC_NAME(e, id, key, un, sc, rep, en, mn, mx, what, sec) [e] = key,
+#define FC_UNIT(e, id, key, un, sc, rep, en, mn, mx, what, sec) [e] = un,
+#define FC_REPORT(e, id, key, un, sc, rep, en, mn, mx, what, sec) [e] = rep,
+const char *const rw_forecast_names[RW_FC_NQ] = {FC_QUANTITIES(FC_NAME)};
+static const char *const fc_unit[RW_FC_NQ] = {FC_QUANTITIES(FC_UNIT)};
+static const double fc_scale[RW_FC_NQ] = {FC_QUANTITIES(FC_REPORT)};
+#define FC_ONE(e, id, key, un, sc, rep, en, mn, mx, what, sec) +1
+_Static_assert(0 FC_QUANTITIES(FC_ONE) == RW_FC_NQ, "one FC_QUANTITIES row per forecast quantity");
+#undef FC_ONE
+#undef FC_NAME
+#undef FC_UNIT
+#undef FC_REPORT
 
 #define FB(f) offsetof(rw_forecast_bound, f)
-#define FC_BOUND_SCHEMA(id, un, sc, en, mn, mx, what)                                          \
+#define FC_BOUND_SCHEMA(e, id, key, un, sc, rep, en, mn, mx, what, sec)                          \
     static const rw_cfg_key id##_keys[] = {                                                     \
         {.name = "enabled", .type = RW_CFG_BOOL, .def = en, .offset = FB(enabled),              \
          .help = "check this limit"},                                                           \
@@ -1088,53 +1116,24 @@ static const double fc_scale[RW_FC_NQ] = {1e3, 1e3, 1e3, 1e3, 1e3, 1e3, 1e3, 3.6
         {.name = "max", .type = RW_CFG_DOUBLE, .unit = un, .scale = sc, .def = mx,            \
          .offset = FB(max), .help = "upper limit of " what " (0: none)"},                       \
     };                                                                                          \
-    static const rw_cfg_schema id##_schema = {.name = #id,                                      \
-                                              .size = sizeof(rw_forecast_bound),                \
-                                              .keys = id##_keys,                                \
-                                              .nkeys = RW_CFG_NKEYS(id##_keys)};
-
-FC_BOUND_SCHEMA(fc_sh, "mm", 1e-3, "true", "0", "36", "flange height Sh (EN 15313)")
-FC_BOUND_SCHEMA(fc_sd, "mm", 1e-3, "true", "22", "33", "flange thickness Sd (EN 15313; national 20)")
-FC_BOUND_SCHEMA(fc_qr, "mm", 1e-3, "true", "6.5", "0", "flange slope qR (EN 15313)")
-FC_BOUND_SCHEMA(fc_hb, "mm", 1e-3, "false", "0", "0", "tram flange height Hb")
-FC_BOUND_SCHEMA(fc_lbe, "mm", 1e-3, "false", "0", "0", "tram flange width Lbe")
-FC_BOUND_SCHEMA(fc_qrt, "mm", 1e-3, "false", "0", "0", "tram flange slope Qr")
-FC_BOUND_SCHEMA(fc_crack, "mm", 1e-3, "false", "0", "0", "crack depth")
-FC_BOUND_SCHEMA(fc_vcrit, "km/h", 1.0 / 3.6, "false", "0", "0", "critical speed")
-FC_BOUND_SCHEMA(fc_con, "-", 1.0, "false", "0", "0", "equivalent conicity")
-FC_BOUND_SCHEMA(fc_nadal, "-", 1.0, "false", "0", "0", "Y/Q over the Nadal limit")
+    static const rw_cfg_schema id##_schema = RW_CFG_SCHEMA(#id, rw_forecast_bound, id##_keys, NULL);
+FC_QUANTITIES(FC_BOUND_SCHEMA)
+#undef FC_BOUND_SCHEMA
 #undef FB
 
 #define FP(f) offsetof(rw_forecast_params, f)
-#define FQ(i) (FP(q) + (size_t)(i) * sizeof(rw_forecast_bound))
+#define FC_SECTION(e, id, key, un, sc, rep, en, mn, mx, what, sec)                                \
+    {.name = key, .type = RW_CFG_SECTION, .offset = FP(q) + (size_t)(e) * sizeof(rw_forecast_bound), \
+     .sub = &id##_schema, .help = sec},
 static const rw_cfg_key forecast_keys[] = {
     {.name = "enabled", .type = RW_CFG_BOOL, .def = "true", .offset = FP(enabled),
      .help = "compute the re-profiling forecast"},
     {.name = "max_extrapolation", .type = RW_CFG_DOUBLE, .unit = "-", .min = 0, .max = 1000,
      .def = "3", .offset = FP(max_extrapolation),
      .help = "extrapolate beyond the last step up to this many simulated ranges (0: unbounded)"},
-    {.name = "Sh", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_SH), .sub = &fc_sh_schema,
-     .help = "flange height limits"},
-    {.name = "Sd", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_SD), .sub = &fc_sd_schema,
-     .help = "flange thickness limits"},
-    {.name = "qR", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_QR), .sub = &fc_qr_schema,
-     .help = "flange slope limits"},
-    {.name = "Hb", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_HB), .sub = &fc_hb_schema,
-     .help = "tram flange height limits"},
-    {.name = "Lbe", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_LBE), .sub = &fc_lbe_schema,
-     .help = "tram flange width limits"},
-    {.name = "Qr", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_QRT), .sub = &fc_qrt_schema,
-     .help = "tram flange slope limits"},
-    {.name = "crack", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_CRACK), .sub = &fc_crack_schema,
-     .help = "crack depth limits"},
-    {.name = "critical_speed", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_VCRIT),
-     .sub = &fc_vcrit_schema, .help = "critical speed limits"},
-    {.name = "conicity", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_CONICITY),
-     .sub = &fc_con_schema, .help = "equivalent conicity limits"},
-    {.name = "nadal_ratio", .type = RW_CFG_SECTION, .offset = FQ(RW_FC_NADAL),
-     .sub = &fc_nadal_schema, .help = "Y/Q over Nadal limit"},
+    FC_QUANTITIES(FC_SECTION)
 };
-#undef FQ
+#undef FC_SECTION
 #undef FP
 
 static int forecast_validate(void *obj, const char *where)
@@ -1147,11 +1146,8 @@ static int forecast_validate(void *obj, const char *where)
     return 0;
 }
 
-const rw_cfg_schema rw_forecast_schema = {.name = "forecast",
-                                          .size = sizeof(rw_forecast_params),
-                                          .keys = forecast_keys,
-                                          .nkeys = RW_CFG_NKEYS(forecast_keys),
-                                          .validate = forecast_validate};
+const rw_cfg_schema rw_forecast_schema = RW_CFG_SCHEMA("forecast", rw_forecast_params,
+                                                       forecast_keys, forecast_validate);
 
 int rw_forecast_defaults(rw_forecast_params *out)
 {

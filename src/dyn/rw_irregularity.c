@@ -101,9 +101,8 @@ static int irr_validate(void *obj, const char *where)
     return 0;
 }
 
-const rw_cfg_schema rw_irregularity_schema = {.name = "irregularity", .size = sizeof(rw_irregularity_params),
-                                              .keys = irr_keys, .nkeys = RW_CFG_NKEYS(irr_keys),
-                                              .validate = irr_validate};
+const rw_cfg_schema rw_irregularity_schema = RW_CFG_SCHEMA("irregularity", rw_irregularity_params,
+                                                           irr_keys, irr_validate);
 
 int rw_irregularity_params_default(rw_irregularity_params *out)
 {

@@ -41,9 +41,8 @@ static const rw_cfg_key section_keys[] = {
     {.name = "mu_flange", .type = RW_CFG_DOUBLE, .min = 0, .max = 1, .def = "0",
      .offset = offsetof(rw_line_section, mu_flange), .help = "flange friction here (0: line default)"},
 };
-static const rw_cfg_schema section_schema = {
-    .name = "line.section", .size = sizeof(rw_line_section), .keys = section_keys,
-    .nkeys = RW_CFG_NKEYS(section_keys)};
+static const rw_cfg_schema section_schema = RW_CFG_SCHEMA("line.section", rw_line_section,
+                                                          section_keys, NULL);
 
 static const rw_cfg_key station_keys[] = {
     {.name = "name", .type = RW_CFG_STRING, .def = "", .offset = offsetof(rw_line_station, name),
@@ -53,9 +52,8 @@ static const rw_cfg_key station_keys[] = {
     {.name = "dwell", .type = RW_CFG_DOUBLE, .unit = "s", .min = 0, .max = 3600, .def = "20",
      .offset = offsetof(rw_line_station, dwell), .help = "dwell time"},
 };
-static const rw_cfg_schema station_schema = {
-    .name = "line.speed.station", .size = sizeof(rw_line_station), .keys = station_keys,
-    .nkeys = RW_CFG_NKEYS(station_keys)};
+static const rw_cfg_schema station_schema = RW_CFG_SCHEMA("line.speed.station", rw_line_station,
+                                                          station_keys, NULL);
 
 static const rw_cfg_key limit_keys[] = {
     {.name = "from", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 1e7, .flags = RW_CFG_REQUIRED,
@@ -65,9 +63,7 @@ static const rw_cfg_key limit_keys[] = {
     {.name = "speed", .type = RW_CFG_DOUBLE, .unit = "km/h", .scale = KMH, .min = 0, .max = 500,
      .flags = RW_CFG_REQUIRED, .offset = offsetof(rw_line_limit, speed), .help = "speed limit"},
 };
-static const rw_cfg_schema limit_schema = {
-    .name = "line.speed.limit", .size = sizeof(rw_line_limit), .keys = limit_keys,
-    .nkeys = RW_CFG_NKEYS(limit_keys)};
+static const rw_cfg_schema limit_schema = RW_CFG_SCHEMA("line.speed.limit", rw_line_limit, limit_keys, NULL);
 
 static const rw_cfg_key speed_keys[] = {
     {.name = "mode", .type = RW_CFG_ENUM, .enum_names = speed_modes, .def = "constant",
@@ -98,9 +94,7 @@ static const rw_cfg_key speed_keys[] = {
     {.name = "grid", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0.05, .max = 100, .def = "1",
      .offset = offsetof(rw_line_speed_params, grid), .help = "resolution of the speed table"},
 };
-static const rw_cfg_schema speed_schema = {
-    .name = "line.speed", .size = sizeof(rw_line_speed_params), .keys = speed_keys,
-    .nkeys = RW_CFG_NKEYS(speed_keys)};
+static const rw_cfg_schema speed_schema = RW_CFG_SCHEMA("line.speed", rw_line_speed_params, speed_keys, NULL);
 
 static const rw_cfg_key zone_keys[] = {
     {.name = "from", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 1e7, .flags = RW_CFG_REQUIRED,
@@ -112,9 +106,8 @@ static const rw_cfg_key zone_keys[] = {
     {.name = "mu_flange", .type = RW_CFG_DOUBLE, .min = 0, .max = 1, .def = "0",
      .offset = offsetof(rw_line_zone_friction, mu_flange), .help = "flange friction (0: unchanged; lubricated ~0.1)"},
 };
-static const rw_cfg_schema zone_schema = {
-    .name = "line.friction_zone", .size = sizeof(rw_line_zone_friction), .keys = zone_keys,
-    .nkeys = RW_CFG_NKEYS(zone_keys)};
+static const rw_cfg_schema zone_schema = RW_CFG_SCHEMA("line.friction_zone", rw_line_zone_friction,
+                                                       zone_keys, NULL);
 
 static const rw_cfg_key feature_keys[] = {
     {.name = "type", .type = RW_CFG_ENUM, .enum_names = feature_types, .def = "crossing",
@@ -129,9 +122,8 @@ static const rw_cfg_key feature_keys[] = {
     {.name = "side", .type = RW_CFG_ENUM, .enum_names = sides, .def = "both",
      .offset = offsetof(rw_line_feature, side), .help = "rails concerned: both | left | right"},
 };
-static const rw_cfg_schema feature_schema = {
-    .name = "line.feature", .size = sizeof(rw_line_feature), .keys = feature_keys,
-    .nkeys = RW_CFG_NKEYS(feature_keys)};
+static const rw_cfg_schema feature_schema = RW_CFG_SCHEMA("line.feature", rw_line_feature,
+                                                          feature_keys, NULL);
 
 static int line_validate(void *obj, const char *where);
 
@@ -172,9 +164,7 @@ static const rw_cfg_key line_keys[] = {
      .help = "switches and crossings"},
 };
 
-const rw_cfg_schema rw_line_schema = {
-    .name = "line", .size = sizeof(rw_line_params), .keys = line_keys, .nkeys = RW_CFG_NKEYS(line_keys),
-    .validate = line_validate};
+const rw_cfg_schema rw_line_schema = RW_CFG_SCHEMA("line", rw_line_params, line_keys, line_validate);
 
 /* line.geometry: the sections (and, when the line gives none, the stations) recognised
  * from the file, resolved here, after the overrides, so that they are checked, hashed

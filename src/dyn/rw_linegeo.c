@@ -46,9 +46,8 @@ static const rw_cfg_key geo_keys[] = {
      .help = "knot spacing of the smoothing spline of coordinates (at least twice the point spacing is used)"},
 };
 
-const rw_cfg_schema rw_linegeo_schema = {
-    .name = "line.geometry_fit", .size = sizeof(rw_linegeo_options), .keys = geo_keys,
-    .nkeys = RW_CFG_NKEYS(geo_keys)};
+const rw_cfg_schema rw_linegeo_schema = RW_CFG_SCHEMA("line.geometry_fit", rw_linegeo_options,
+                                                      geo_keys, NULL);
 
 const char *rw_linegeo_source_name(rw_linegeo_source s)
 {

@@ -32,8 +32,7 @@ static const rw_cfg_key rail_keys[] = {
     {.name = "rail_spacing", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0.5, .max = 3, .def = "1.5",
      .offset = RAILK(rail_spacing), .help = "lateral distance between the two rail axes"},
 };
-static const rw_cfg_schema rail_schema = {.name = "rail", .size = sizeof(rw_track_rail_params),
-                                          .keys = rail_keys, .nkeys = RW_CFG_NKEYS(rail_keys)};
+static const rw_cfg_schema rail_schema = RW_CFG_SCHEMA("rail", rw_track_rail_params, rail_keys, NULL);
 
 #define PADK(f) offsetof(rw_track_pad_params, f)
 static const rw_cfg_key pad_keys[] = {
@@ -50,8 +49,7 @@ static const rw_cfg_key pad_keys[] = {
     {.name = "c_roll", .type = RW_CFG_DOUBLE, .unit = "N m s/rad", .min = 0, .max = 1e9, .def = "50",
      .offset = PADK(c_roll), .help = "rotational damping of the rail on its seat"},
 };
-static const rw_cfg_schema pad_schema = {.name = "pad", .size = sizeof(rw_track_pad_params),
-                                         .keys = pad_keys, .nkeys = RW_CFG_NKEYS(pad_keys)};
+static const rw_cfg_schema pad_schema = RW_CFG_SCHEMA("pad", rw_track_pad_params, pad_keys, NULL);
 
 #define BALK(f) offsetof(rw_track_ballast_params, f)
 static const rw_cfg_key ballast_keys[] = {
@@ -74,8 +72,8 @@ static const rw_cfg_key ballast_keys[] = {
     {.name = "c_lateral", .type = RW_CFG_DOUBLE, .unit = "kN s/m", .scale = 1e3, .min = 0, .max = 1e5, .def = "40",
      .offset = BALK(c_lat), .help = "lateral ballast damping per sleeper (assumed)"},
 };
-static const rw_cfg_schema ballast_schema = {.name = "ballast", .size = sizeof(rw_track_ballast_params),
-                                             .keys = ballast_keys, .nkeys = RW_CFG_NKEYS(ballast_keys)};
+static const rw_cfg_schema ballast_schema = RW_CFG_SCHEMA("ballast", rw_track_ballast_params,
+                                                          ballast_keys, NULL);
 
 #define SLABK(f) offsetof(rw_track_slab_params, f)
 static const rw_cfg_key slab_keys[] = {
@@ -112,8 +110,7 @@ static const rw_cfg_key slab_keys[] = {
     {.name = "c_subgrade_lateral", .type = RW_CFG_DOUBLE, .unit = "kN s/m", .scale = 1e3, .min = 0, .max = 1e5,
      .def = "60", .offset = SLABK(c_subgrade_lat), .help = "subgrade lateral damping per rail seat (assumed)"},
 };
-static const rw_cfg_schema slab_schema = {.name = "slab", .size = sizeof(rw_track_slab_params),
-                                          .keys = slab_keys, .nkeys = RW_CFG_NKEYS(slab_keys)};
+static const rw_cfg_schema slab_schema = RW_CFG_SCHEMA("slab", rw_track_slab_params, slab_keys, NULL);
 
 #define LUMK(f) offsetof(rw_track_lumped_params, f)
 static const rw_cfg_key lumped_keys[] = {
@@ -150,8 +147,7 @@ static const rw_cfg_key lumped_keys[] = {
     {.name = "c_ballast_roll", .type = RW_CFG_DOUBLE, .unit = "kN m s/rad", .scale = 1e3, .min = 0, .max = 1e6, .def = "10000",
      .offset = LUMK(c_ballast[2]), .help = "ballast -> ground roll damping"},
 };
-static const rw_cfg_schema lumped_schema = {.name = "lumped", .size = sizeof(rw_track_lumped_params),
-                                            .keys = lumped_keys, .nkeys = RW_CFG_NKEYS(lumped_keys)};
+static const rw_cfg_schema lumped_schema = RW_CFG_SCHEMA("lumped", rw_track_lumped_params, lumped_keys, NULL);
 
 #define WINK(f) offsetof(rw_track_window_params, f)
 static const rw_cfg_key window_keys[] = {
@@ -162,8 +158,7 @@ static const rw_cfg_key window_keys[] = {
     {.name = "margin", .type = RW_CFG_DOUBLE, .unit = "m", .min = 0, .max = 1000, .def = "12",
      .offset = WINK(margin), .help = "least distance from a wheel to either end of the window"},
 };
-static const rw_cfg_schema window_schema = {.name = "window", .size = sizeof(rw_track_window_params),
-                                            .keys = window_keys, .nkeys = RW_CFG_NKEYS(window_keys)};
+static const rw_cfg_schema window_schema = RW_CFG_SCHEMA("window", rw_track_window_params, window_keys, NULL);
 
 #define TRK(f) offsetof(rw_track_params, f)
 static const rw_cfg_key track_keys[] = {
@@ -181,8 +176,7 @@ static const rw_cfg_key track_keys[] = {
     {.name = "window", .type = RW_CFG_SECTION, .offset = TRK(window), .sub = &window_schema,
      .help = "finite-element discretisation and moving window"},
 };
-const rw_cfg_schema rw_track_schema = {.name = "track", .size = sizeof(rw_track_params), .keys = track_keys,
-                                       .nkeys = RW_CFG_NKEYS(track_keys)};
+const rw_cfg_schema rw_track_schema = RW_CFG_SCHEMA("track", rw_track_params, track_keys, NULL);
 
 /* The same defaults as the schema, in C (usable without the YAML engine). */
 int rw_track_params_default(rw_track_params *out)

@@ -52,8 +52,7 @@ static const rw_cfg_key body_keys[] = {
     {.name = "static_load", .type = RW_CFG_DOUBLE, .unit = "kN", .scale = 1e3, .min = 0, .max = 1e4, .def = "0",
      .offset = offsetof(rw_vehicle_body, static_load), .help = "vertical load of the pair (0: equal share)"},
 };
-static const rw_cfg_schema body_schema = {
-    .name = "vehicle.body", .size = sizeof(rw_vehicle_body), .keys = body_keys, .nkeys = RW_CFG_NKEYS(body_keys)};
+static const rw_cfg_schema body_schema = RW_CFG_SCHEMA("vehicle.body", rw_vehicle_body, body_keys, NULL);
 
 #define EK(nm, field, u, hlp)                                                                           \
     {.name = nm, .type = RW_CFG_DOUBLE, .unit = u, .min = 0, .max = 1e12, .def = "0",                   \
@@ -87,9 +86,8 @@ static const rw_cfg_key element_keys[] = {
      .def = "0", .offset = offsetof(rw_vehicle_element, bump_clearance), .help = "lateral bump-stop clearance"},
     EK("bump_stiffness", bump_stiffness, "N/m", "lateral bump-stop stiffness beyond the clearance"),
 };
-static const rw_cfg_schema element_schema = {
-    .name = "vehicle.element", .size = sizeof(rw_vehicle_element), .keys = element_keys,
-    .nkeys = RW_CFG_NKEYS(element_keys)};
+static const rw_cfg_schema element_schema = RW_CFG_SCHEMA("vehicle.element", rw_vehicle_element,
+                                                          element_keys, NULL);
 
 #define TR(f) offsetof(rw_vehicle_train, f)
 static const rw_cfg_key train_keys[] = {
@@ -109,8 +107,7 @@ static const rw_cfg_key train_keys[] = {
      .offset = TR(resistance_c), .help = "running resistance of the whole train, quadratic term"},
 };
 #undef TR
-static const rw_cfg_schema train_schema = {
-    .name = "vehicle.train", .size = sizeof(rw_vehicle_train), .keys = train_keys, .nkeys = RW_CFG_NKEYS(train_keys)};
+static const rw_cfg_schema train_schema = RW_CFG_SCHEMA("vehicle.train", rw_vehicle_train, train_keys, NULL);
 
 static const rw_cfg_key vehicle_keys[] = {
     {.name = "name", .type = RW_CFG_STRING, .def = "vehicle", .offset = offsetof(rw_vehicle_params, name),
@@ -129,9 +126,7 @@ static const rw_cfg_key vehicle_keys[] = {
      .offset = offsetof(rw_vehicle_params, rotating_mass), .help = "rotating mass factor for the traction force"},
 };
 
-const rw_cfg_schema rw_vehicle_schema = {
-    .name = "vehicle", .size = sizeof(rw_vehicle_params), .keys = vehicle_keys,
-    .nkeys = RW_CFG_NKEYS(vehicle_keys)};
+const rw_cfg_schema rw_vehicle_schema = RW_CFG_SCHEMA("vehicle", rw_vehicle_params, vehicle_keys, NULL);
 
 void rw_vehicle_free(rw_vehicle *v)
 {

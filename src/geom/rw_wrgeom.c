@@ -613,11 +613,8 @@ static const rw_cfg_key wrgeom_keys[] = {
 };
 #undef WGK
 
-const rw_cfg_schema rw_wrgeom_schema = {.name = "contact_geometry",
-                                        .size = sizeof(rw_wrgeom_params),
-                                        .keys = wrgeom_keys,
-                                        .nkeys = RW_CFG_NKEYS(wrgeom_keys),
-                                        .validate = schema_validate};
+const rw_cfg_schema rw_wrgeom_schema = RW_CFG_SCHEMA("contact_geometry", rw_wrgeom_params,
+                                                     wrgeom_keys, schema_validate);
 
 /* ---- construction ------------------------------------------------------------------ */
 

@@ -35,10 +35,7 @@ static int body_validate(void *obj, const char *where)
     return 0;
 }
 
-static const rw_cfg_schema body_schema = {
-    .name = "body", .size = sizeof(rw_case_body), .keys = body_keys, .nkeys = RW_CFG_NKEYS(body_keys),
-    .validate = body_validate,
-};
+static const rw_cfg_schema body_schema = RW_CFG_SCHEMA("body", rw_case_body, body_keys, body_validate);
 
 static const char *const step_scaling_names[] = {"deepest_wheel", "wheel_mean", NULL};
 static const char *const operation_names[] = {"one_way", "shuttle", NULL};
@@ -96,10 +93,8 @@ static int campaign_validate(void *obj, const char *where)
     return rw_dyn_check_sub_sample(c->sub_sample_distance, where);
 }
 
-static const rw_cfg_schema campaign_schema = {
-    .name = "campaign", .size = sizeof(rw_case_campaign), .keys = campaign_keys,
-    .nkeys = RW_CFG_NKEYS(campaign_keys), .validate = campaign_validate,
-};
+static const rw_cfg_schema campaign_schema = RW_CFG_SCHEMA("campaign", rw_case_campaign,
+                                                           campaign_keys, campaign_validate);
 
 static const rw_cfg_key output_keys[] = {
     {.name = "plots", .type = RW_CFG_BOOL, .def = "true", .offset = offsetof(rw_case_output, plots),
@@ -110,9 +105,7 @@ static const rw_cfg_key output_keys[] = {
      .help = "write every contact state streamed by the dynamics (steps/*/contact_states.csv; large)"},
 };
 
-static const rw_cfg_schema output_schema = {
-    .name = "output", .size = sizeof(rw_case_output), .keys = output_keys, .nkeys = RW_CFG_NKEYS(output_keys),
-};
+static const rw_cfg_schema output_schema = RW_CFG_SCHEMA("output", rw_case_output, output_keys, NULL);
 
 static const rw_cfg_key case_keys[] = {
     {.name = "name", .type = RW_CFG_STRING, .offset = offsetof(rw_case, name),
@@ -164,9 +157,7 @@ static const rw_cfg_key case_keys[] = {
              "they only watch the run, so --resume accepts a change of them"},
 };
 
-const rw_cfg_schema rw_case_schema = {
-    .name = "case", .size = sizeof(rw_case), .keys = case_keys, .nkeys = RW_CFG_NKEYS(case_keys),
-};
+const rw_cfg_schema rw_case_schema = RW_CFG_SCHEMA("case", rw_case, case_keys, NULL);
 
 static char *base_name_of(const char *path)
 {

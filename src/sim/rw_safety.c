@@ -33,8 +33,8 @@ static const rw_cfg_key derail_keys[] = {
     {.name = "q_min", .type = RW_CFG_DOUBLE, .unit = "kN", .scale = 1e3, .def = "1", .min = 0, .max = 1000,
      .offset = DO(q_min), .help = "samples with a vertical wheel force Q below this are not rated"},
 };
-static const rw_cfg_schema derail_schema = {.name = "safety_derailment", .size = sizeof(rw_safety_derailment),
-                                            .keys = derail_keys, .nkeys = RW_CFG_NKEYS(derail_keys)};
+static const rw_cfg_schema derail_schema = RW_CFG_SCHEMA("safety_derailment", rw_safety_derailment,
+                                                         derail_keys, NULL);
 
 #define LO(f) offsetof(rw_safety_contact_loss, f)
 static const rw_cfg_key loss_keys[] = {
@@ -43,8 +43,8 @@ static const rw_cfg_key loss_keys[] = {
     {.name = "distance", .type = RW_CFG_DOUBLE, .unit = "m", .def = "2", .min = 0, .max = 1000,
      .offset = LO(distance), .help = "running distance without a loaded contact point"},
 };
-static const rw_cfg_schema loss_schema = {.name = "safety_contact_loss", .size = sizeof(rw_safety_contact_loss),
-                                          .keys = loss_keys, .nkeys = RW_CFG_NKEYS(loss_keys)};
+static const rw_cfg_schema loss_schema = RW_CFG_SCHEMA("safety_contact_loss", rw_safety_contact_loss,
+                                                       loss_keys, NULL);
 
 #define EO(f) offsetof(rw_safety_excursion, f)
 static const rw_cfg_key exc_keys[] = {
@@ -55,8 +55,8 @@ static const rw_cfg_key exc_keys[] = {
     {.name = "margin", .type = RW_CFG_DOUBLE, .def = "1", .min = 0.05, .max = 10, .offset = EO(margin),
      .help = "factor on dynamics.y_range"},
 };
-static const rw_cfg_schema exc_schema = {.name = "safety_excursion", .size = sizeof(rw_safety_excursion),
-                                         .keys = exc_keys, .nkeys = RW_CFG_NKEYS(exc_keys)};
+static const rw_cfg_schema exc_schema = RW_CFG_SCHEMA("safety_excursion", rw_safety_excursion,
+                                                      exc_keys, NULL);
 
 static int nonfinite_validate(void *obj, const char *where)
 {
@@ -72,9 +72,8 @@ static const rw_cfg_key nonfinite_keys[] = {
      .offset = offsetof(rw_safety_nonfinite, action),
      .help = "NaN or Inf in a contact state: off | fault (warn is refused)"},
 };
-static const rw_cfg_schema nonfinite_schema = {.name = "safety_nonfinite", .size = sizeof(rw_safety_nonfinite),
-                                               .keys = nonfinite_keys, .nkeys = RW_CFG_NKEYS(nonfinite_keys),
-                                               .validate = nonfinite_validate};
+static const rw_cfg_schema nonfinite_schema = RW_CFG_SCHEMA("safety_nonfinite", rw_safety_nonfinite,
+                                                            nonfinite_keys, nonfinite_validate);
 
 #define SO(f) offsetof(rw_safety_params, f)
 static const rw_cfg_key safety_keys[] = {
@@ -89,8 +88,7 @@ static const rw_cfg_key safety_keys[] = {
     {.name = "nonfinite", .type = RW_CFG_SECTION, .sub = &nonfinite_schema, .offset = SO(nonfinite),
      .help = "NaN or Inf in a contact state"},
 };
-const rw_cfg_schema rw_safety_schema = {.name = "safety", .size = sizeof(rw_safety_params), .keys = safety_keys,
-                                        .nkeys = RW_CFG_NKEYS(safety_keys)};
+const rw_cfg_schema rw_safety_schema = RW_CFG_SCHEMA("safety", rw_safety_params, safety_keys, NULL);
 
 void rw_safety_params_default(rw_safety_params *out)
 {
