@@ -89,21 +89,14 @@ typedef struct rw_hunting_result {
 /* Half peak-to-peak of y[i0 .. n) (0 when empty). */
 double rw_hunting_amplitude(const double *y, size_t i0, size_t n);
 
-/* The line and dynamics of a critical-speed run: straight constant-speed track of
- * `length` m at V, 1435 mm gauge, 1:40, friction mu on tread and flange; dynamics
- * options dyn (NULL: RW_DYN_OPTIONS_INIT with sample_distance 0.25 m) over the whole
- * line; geometry from the tables, or fn for every wheel pair when tables is NULL.
- * On error nothing is left allocated. */
-int rw_hunting_straight_dynamics(rw_line **out_line, rw_dynamics **out_dyn, const rw_vehicle *v,
-                                 const rw_wrgeom_table *const *tables, double V, double length, double mu,
-                                 const rw_dyn_options *dyn, rw_dyn_geometry_fn fn, void *ctx);
-
 /* The lateral displacement of one body, sampled along a critical-speed run, that
  * stops the run once the motion has died out.  With n samples recorded, the run
  * stops when n > 200, 3 n > n_expected, |y| of the last sample < y_now, and
  * measure(y, n - 200, n) < y_window: measure is rw_hunting_amplitude (half peak
- * to peak) or rw_hunting_peak (largest |y|). */
+ * to peak) or rw_hunting_peak (largest |y|).  The trace owns the run's line and
+ * dynamics. */
 typedef struct rw_decay_trace {
+    rw_line *line;
     rw_dynamics *d;
     int body;
     double *y;
@@ -115,14 +108,29 @@ typedef struct rw_decay_trace {
     int died;          /* 1: the run was stopped because the motion died out */
 } rw_decay_trace;
 
-/* The value rw_dynamics_run returns when the trace stopped it. */
-#define RW_DECAY_STOP (-1001)
+/* The outcome of rw_decay_trace_run. */
+enum { RW_DECAY_RAN = 0, RW_DECAY_DIED = 1, RW_DECAY_LOST = 2 };
+
+/* Start a trace (zero-filled first) on the line and dynamics of a critical-speed
+ * run: straight constant-speed track of `length` m at V, 1435 mm gauge, 1:40,
+ * friction mu on tread and flange; dynamics options dyn (NULL: RW_DYN_OPTIONS_INIT
+ * with sample_distance 0.25 m) over the whole line; geometry from the tables, or fn
+ * for every wheel pair when tables is NULL.  Set the initial state on tr->d and the
+ * trace's fields, then call rw_decay_trace_run; rw_decay_trace_free in any case. */
+int rw_decay_trace_start(rw_decay_trace *tr, const rw_vehicle *v, const rw_wrgeom_table *const *tables,
+                         double V, double length, double mu, const rw_dyn_options *dyn, rw_dyn_geometry_fn fn,
+                         void *ctx);
+
+/* Run the trace's dynamics to the end of its line or until the motion dies out;
+ * *outcome is RW_DECAY_RAN, RW_DECAY_DIED, or RW_DECAY_LOST when contact was lost
+ * or the integrator failed (the error is cleared).  Returns 0 or another error. */
+int rw_decay_trace_run(rw_decay_trace *tr, int *outcome);
+
+/* Free the samples, the dynamics and the line (the struct itself is the caller's). */
+void rw_decay_trace_free(rw_decay_trace *tr);
 
 /* Largest |y| of y[i0 .. n) (0 when empty). */
 double rw_hunting_peak(const double *y, size_t i0, size_t n);
-
-/* The sample callback of rw_dynamics_run for a rw_decay_trace (ctx). */
-int rw_decay_trace_record(void *ctx, const rw_dyn_progress *pg);
 
 /* One run at V from state[4 * nbodies] (y, yaw, ydot, yawdot per body, the
  * layout of rw_dynamics_set_initial); on return state holds the end state

@@ -45,16 +45,12 @@ static int straight_line(rw_line **out, double V, double length, double mu)
     return rw_line_new(out, &lp);
 }
 
-int rw_hunting_straight_dynamics(rw_line **out_line, rw_dynamics **out_dyn, const rw_vehicle *v,
-                                 const rw_wrgeom_table *const *tables, double V, double length, double mu,
-                                 const rw_dyn_options *dyn, rw_dyn_geometry_fn fn, void *ctx)
+int rw_decay_trace_start(rw_decay_trace *tr, const rw_vehicle *v, const rw_wrgeom_table *const *tables,
+                         double V, double length, double mu, const rw_dyn_options *dyn, rw_dyn_geometry_fn fn,
+                         void *ctx)
 {
-    int rc = 0;
-    rw_line *line = NULL;
-    rw_dynamics *d = NULL;
     rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
-    *out_line = NULL;
-    *out_dyn = NULL;
+    memset(tr, 0, sizeof *tr);
     if (dyn)
         dopt = *dyn;
     else
@@ -63,18 +59,20 @@ int rw_hunting_straight_dynamics(rw_line **out_line, rw_dynamics **out_dyn, cons
     dopt.s_end = 0.0;
     if (!tables && !fn)
         return RW_ERROR(RW_EINPUT, "critical speed: no geometry tables and no geometry function");
-    RW_TRY(straight_line(&line, V, length, mu));
-    RW_TRY(rw_dynamics_new(&d, v, line, tables, &dopt));
+    RW_CHECK(straight_line(&tr->line, V, length, mu));
+    RW_CHECK(rw_dynamics_new(&tr->d, v, tr->line, tables, &dopt));
     if (!tables)
         for (size_t p = 0; p < v->npairs; ++p)
-            RW_TRY(rw_dynamics_set_geometry_fn(d, p, fn, ctx));
-    *out_line = line;
-    *out_dyn = d;
+            RW_CHECK(rw_dynamics_set_geometry_fn(tr->d, p, fn, ctx));
     return 0;
-cleanup:
-    rw_dynamics_free(d);
-    rw_line_free(line);
-    return rc;
+}
+
+void rw_decay_trace_free(rw_decay_trace *tr)
+{
+    free(tr->y);
+    rw_dynamics_free(tr->d);
+    rw_line_free(tr->line);
+    memset(tr, 0, sizeof *tr);
 }
 
 double rw_hunting_peak(const double *y, size_t i0, size_t n)
@@ -86,7 +84,10 @@ double rw_hunting_peak(const double *y, size_t i0, size_t n)
     return amax;
 }
 
-int rw_decay_trace_record(void *ctx, const rw_dyn_progress *pg)
+/* What decay_record returns to rw_dynamics_run when the motion has died out. */
+#define DECAY_STOP (-1001)
+
+static int decay_record(void *ctx, const rw_dyn_progress *pg)
 {
     rw_decay_trace *tr = ctx;
     double st[4];
@@ -99,9 +100,26 @@ int rw_decay_trace_record(void *ctx, const rw_dyn_progress *pg)
     if (tr->n > 200 && 3 * tr->n > tr->n_expected && fabs(st[0]) < tr->y_now &&
         tr->measure(tr->y, tr->n - 200, tr->n) < tr->y_window) {
         tr->died = 1;
-        return RW_DECAY_STOP;
+        return DECAY_STOP;
     }
     return 0;
+}
+
+int rw_decay_trace_run(rw_decay_trace *tr, int *outcome)
+{
+    int rc = rw_dynamics_run(tr->d, NULL, decay_record, tr);
+    *outcome = RW_DECAY_RAN;
+    if (rc == DECAY_STOP || tr->died) {
+        rw_error_clear();
+        *outcome = RW_DECAY_DIED;
+        return 0;
+    }
+    if (rc == RW_ENUMERIC) {
+        rw_error_clear();
+        *outcome = RW_DECAY_LOST;
+        return 0;
+    }
+    return rc < 0 ? rc : 0;
 }
 
 static void options(rw_hunting_options *o, const rw_hunting_options *in)
@@ -113,60 +131,43 @@ static void options(rw_hunting_options *o, const rw_hunting_options *in)
 int rw_hunting_run_at(rw_hunting_point *out, double *state, const rw_vehicle *v,
                       const rw_wrgeom_table *const *tables, double V, const rw_hunting_options *opt_in)
 {
-    int rc = 0;
+    int rc = 0, outcome;
     rw_hunting_options opt;
-    rw_line *line = NULL;
-    rw_dynamics *dyn = NULL;
     rw_decay_trace tr;
-    memset(&tr, 0, sizeof tr);
     memset(out, 0, sizeof *out);
     options(&opt, opt_in);
     out->V = V;
     if (!(V > 0) || !(opt.length > 0) || !(opt.window > 0 && opt.window <= 0.5) || !(opt.a_min > 0))
         return RW_ERROR(RW_EINPUT, "hunting: V %g m/s, length %g m, window %g (0, 0.5], a_min %g m", V, opt.length,
                         opt.window, opt.a_min);
-    RW_TRY(rw_hunting_straight_dynamics(&line, &dyn, v, tables, V, opt.length, opt.mu, opt.dyn, opt.geometry_fn,
-                                        opt.geometry_ctx));
+    RW_TRY(rw_decay_trace_start(&tr, v, tables, V, opt.length, opt.mu, opt.dyn, opt.geometry_fn, opt.geometry_ctx));
     for (size_t b = 0; b < v->p.nbodies; ++b)
-        RW_TRY(rw_dynamics_set_initial(dyn, b, state[4 * b], state[4 * b + 1], state[4 * b + 2], state[4 * b + 3]));
-    tr.d = dyn;
+        RW_TRY(rw_dynamics_set_initial(tr.d, b, state[4 * b], state[4 * b + 1], state[4 * b + 2], state[4 * b + 3]));
     tr.body = opt.body >= 0 ? opt.body : v->pairs[0].body;
     tr.n_expected = (size_t)(opt.length / (opt.dyn ? opt.dyn->sample_distance : 0.25));
     tr.y_now = tr.y_window = 0.25 * opt.a_min;
     tr.measure = rw_hunting_amplitude;
-    rc = rw_dynamics_run(dyn, NULL, rw_decay_trace_record, &tr);
-    if (rc == RW_DECAY_STOP || tr.died) {
-        rc = 0;
-        rw_error_clear();
+    RW_TRY(rw_decay_trace_run(&tr, &outcome));
+    if (outcome == RW_DECAY_DIED) {
         out->alive = 0;
         out->amplitude = rw_hunting_amplitude(tr.y, tr.n > 200 ? tr.n - 200 : 0, tr.n);
         out->before = NAN;
-        goto cleanup;
-    }
-    if (rc == RW_ENUMERIC) {
+    } else if (outcome == RW_DECAY_LOST) {
         /* lost contact at speed: hunting beyond the flange, the state is not kept */
-        rc = 0;
-        rw_error_clear();
         out->failed = 1;
         out->alive = 1;
         out->amplitude = out->before = NAN;
-        goto cleanup;
-    }
-    if (rc < 0)
-        goto cleanup;
-    {
+    } else {
         size_t w = (size_t)(opt.window * (double)tr.n);
         size_t i1 = tr.n - w, i0 = i1 > w ? i1 - w : 0;
         out->amplitude = rw_hunting_amplitude(tr.y, i1, tr.n);
         out->before = rw_hunting_amplitude(tr.y, i0, i1);
         out->alive = out->amplitude >= opt.a_min && out->amplitude >= opt.hold * out->before;
+        for (size_t b = 0; b < v->p.nbodies; ++b)
+            RW_TRY(rw_dynamics_body_state(tr.d, b, state + 4 * b));
     }
-    for (size_t b = 0; b < v->p.nbodies; ++b)
-        RW_TRY(rw_dynamics_body_state(dyn, b, state + 4 * b));
 cleanup:
-    free(tr.y);
-    rw_dynamics_free(dyn);
-    rw_line_free(line);
+    rw_decay_trace_free(&tr);
     return rc;
 }
 

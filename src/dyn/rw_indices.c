@@ -634,48 +634,32 @@ static void crit_opts(rw_crit_options *o, const rw_crit_options *opt)
 int rw_crit_run_at(rw_crit_run *out, const rw_vehicle *v, const rw_wrgeom_table *const *tables,
                    double V, const rw_crit_options *opt_in)
 {
-    int rc = 0;
+    int rc = 0, outcome;
     rw_crit_options opt;
-    rw_line *line = NULL;
-    rw_dynamics *dyn = NULL;
     rw_decay_trace tr;
-    memset(&tr, 0, sizeof tr);
     memset(out, 0, sizeof *out);
     crit_opts(&opt, opt_in);
     out->V = V;
     if (!(V > 0) || !(opt.length > 0))
         return RW_ERROR(RW_EINPUT, "critical speed: V %g m/s, length %g m", V, opt.length);
-    RW_TRY(rw_hunting_straight_dynamics(&line, &dyn, v, tables, V, opt.length, opt.mu, opt.dyn, opt.geometry_fn,
-                                        opt.geometry_ctx));
+    RW_TRY(rw_decay_trace_start(&tr, v, tables, V, opt.length, opt.mu, opt.dyn, opt.geometry_fn, opt.geometry_ctx));
     for (size_t p = 0; p < v->npairs; ++p)
-        RW_TRY(rw_dynamics_set_initial(dyn, (size_t)v->pairs[p].body, opt.y0, 0.0, opt.ydot0, 0.0));
-    tr.d = dyn;
+        RW_TRY(rw_dynamics_set_initial(tr.d, (size_t)v->pairs[p].body, opt.y0, 0.0, opt.ydot0, 0.0));
     tr.body = opt.body >= 0 ? opt.body : v->pairs[0].body;
     /* stopped once displacement and velocity have died out */
     tr.y_now = 0.2 * opt.y_negligible;
     tr.y_window = 0.5 * opt.y_negligible;
     tr.measure = rw_hunting_peak;
-    rc = rw_dynamics_run(dyn, NULL, rw_decay_trace_record, &tr);
-    if (rc == RW_DECAY_STOP || tr.died) {
-        rc = 0;
-        rw_error_clear();
-    } else if (rc == RW_ENUMERIC) {
-        /* lost contact / integrator failure at speed: counted as unstable */
-        out->failed = 1;
-        rc = 0;
-        rw_error_clear();
-    } else if (rc < 0) {
-        goto cleanup;
-    }
+    RW_TRY(rw_decay_trace_run(&tr, &outcome));
+    /* lost contact / integrator failure at speed: counted as unstable */
+    out->failed = outcome == RW_DECAY_LOST;
     rw_crit_decay(out, tr.y, tr.n, &opt);
     if (tr.died)
         out->stable = 1;
     if (out->failed)
         out->stable = 0;
 cleanup:
-    free(tr.y);
-    rw_dynamics_free(dyn);
-    rw_line_free(line);
+    rw_decay_trace_free(&tr);
     return rc;
 }
 
