@@ -286,30 +286,38 @@ static size_t node_len(const yaml_node_t *n)
     return 0;
 }
 
+/* The entries of node n, which must be a `type` (`expected` says what it should be)
+ * with at least one entry (else the message `empty`); `what` names it in messages
+ * and loc receives its place. */
+static int sized_node(const sw_ctx *c, const yaml_node_t *n, yaml_node_type_t type, const char *what,
+                      const char *expected, const char *empty, char *loc, size_t *len)
+{
+    where(c, n, loc, SW_WHERE_MAX);
+    if (n->type != type)
+        return RW_ERROR(RW_EINPUT, "%s: %s: expected %s, got %s", loc, what, expected, node_kind(n));
+    if ((*len = node_len(n)) == 0)
+        return RW_ERROR(RW_EINPUT, "%s: %s: %s", loc, what, empty);
+    return 0;
+}
+
 /* grid: {key: [values...], ...} -> Cartesian product, last key fastest. */
 static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
 {
     char loc[SW_WHERE_MAX];
-    where(c, g, loc, sizeof loc);
-    if (g->type != YAML_MAPPING_NODE)
-        return RW_ERROR(RW_EINPUT, "%s: grid: expected a mapping of key.path: [values...], got %s", loc,
-                        node_kind(g));
-    size_t nk = node_len(g);
-    if (nk == 0)
-        return RW_ERROR(RW_EINPUT, "%s: grid: no keys (give at least one key.path: [values...])", loc);
+    size_t nk;
+    RW_CHECK(sized_node(c, g, YAML_MAPPING_NODE, "grid", "a mapping of key.path: [values...]",
+                        "no keys (give at least one key.path: [values...])", loc, &nk));
     size_t total = 1;
     for (size_t i = 0; i < nk; i++) {
         const yaml_node_pair_t *p = &g->data.mapping.pairs.start[i];
         const yaml_node_t *k = yaml_document_get_node(c->doc, p->key);
         const yaml_node_t *v = yaml_document_get_node(c->doc, p->value);
         RW_CHECK(check_pair_key(c, g->data.mapping.pairs.start, p, k, "grid"));
-        where(c, v, loc, sizeof loc);
-        if (v->type != YAML_SEQUENCE_NODE)
-            return RW_ERROR(RW_EINPUT, "%s: grid: %s: expected a list of values like [0.3, 0.4], got %s", loc,
-                            scalar(k), node_kind(v));
-        size_t nv = node_len(v);
-        if (nv == 0)
-            return RW_ERROR(RW_EINPUT, "%s: grid: %s: the list of values is empty", loc, scalar(k));
+        char what[SW_WHERE_MAX];
+        size_t nv;
+        snprintf(what, sizeof what, "grid: %s", scalar(k));
+        RW_CHECK(sized_node(c, v, YAML_SEQUENCE_NODE, what, "a list of values like [0.3, 0.4]",
+                            "the list of values is empty", loc, &nv));
         if (total > SW_MAX_TASKS / nv)
             return RW_ERROR(RW_EINPUT, "%s: grid: more than %u tasks", loc, SW_MAX_TASKS);
         total *= nv;
@@ -339,13 +347,9 @@ static int expand_grid(const sw_ctx *c, rw_sweep *s, const yaml_node_t *g)
 static int expand_tasks(const sw_ctx *c, rw_sweep *s, const yaml_node_t *l)
 {
     char loc[SW_WHERE_MAX];
-    where(c, l, loc, sizeof loc);
-    if (l->type != YAML_SEQUENCE_NODE)
-        return RW_ERROR(RW_EINPUT, "%s: tasks: expected a list of mappings {key.path: value, ...}, got %s", loc,
-                        node_kind(l));
-    size_t n = node_len(l);
-    if (n == 0)
-        return RW_ERROR(RW_EINPUT, "%s: tasks: the list is empty", loc);
+    size_t n;
+    RW_CHECK(sized_node(c, l, YAML_SEQUENCE_NODE, "tasks", "a list of mappings {key.path: value, ...}",
+                        "the list is empty", loc, &n));
     if (n > SW_MAX_TASKS)
         return RW_ERROR(RW_EINPUT, "%s: tasks: more than %u tasks", loc, SW_MAX_TASKS);
     RW_CHECK(alloc_tasks(s, n));
