@@ -120,20 +120,9 @@ int rw_creep_fastsim(rw_creep_output *out, const rw_creep_input *in, const rw_cr
     if (!par || !par->ws)
         return RW_ERROR(RW_EINPUT, "creep law fastsim needs a FASTSIM workspace in the parameters");
     RW_CHECK(check_input(in));
-    rw_fastsim_input fi = RW_FASTSIM_INPUT_INIT;
-    fi.a = in->a;
-    fi.b = in->b;
-    fi.G = in->G;
-    fi.nu = in->nu;
-    fi.N = in->N;
-    fi.mu = in->mu;
-    fi.xi = in->xi;
-    fi.eta = in->eta;
-    fi.phi = in->phi;
-    fi.V = in->V > 0.0 ? in->V : 1.0;
-    fi.bound = par->bound;
-    fi.flex = par->flex;
-    fi.friction = par->friction;
+    const rw_fastsim_input fi = {.a = in->a, .b = in->b, .G = in->G, .nu = in->nu, .N = in->N, .mu = in->mu,
+                                 .xi = in->xi, .eta = in->eta, .phi = in->phi, .V = in->V > 0.0 ? in->V : 1.0,
+                                 .bound = par->bound, .flex = par->flex, .friction = par->friction};
     rw_fastsim_result r;
     RW_CHECK(rw_fastsim_solve(par->ws, &fi, &r));
     out->Fx = r.Fx;

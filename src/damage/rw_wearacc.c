@@ -151,9 +151,8 @@ static const rw_cfg_key wearacc_keys[] = {
      .help = "p0/k shakedown limit for the subsurface region of the map"},
 };
 #undef OO
-const rw_cfg_schema rw_wearacc_schema = {.name = "damage", .size = sizeof(rw_wearacc_options),
-                                         .keys = wearacc_keys, .nkeys = RW_CFG_NKEYS(wearacc_keys),
-                                         .validate = options_validate};
+const rw_cfg_schema rw_wearacc_schema = RW_CFG_SCHEMA("damage", rw_wearacc_options,
+                                                      wearacc_keys, options_validate);
 
 /* ---- life cycle ---------------------------------------------------------------------- */
 
@@ -494,20 +493,19 @@ static double pair_G(const rw_material *w, const rw_material *r)
 /* FASTSIM input of a state (the patch geometry comes separately). */
 static rw_fastsim_input fastsim_input(const rw_wearacc *a, const rw_contact_state *st)
 {
-    rw_fastsim_input in = RW_FASTSIM_INPUT_INIT;
-    in.a = st->a;
-    in.b = st->b;
-    in.G = st->G > 0.0 ? st->G : pair_G(a->wm, a->rm);
-    in.nu = st->nu > 0.0 ? st->nu : 0.5 * (a->wm->poisson + a->rm->poisson);
-    in.N = st->N;
-    in.mu = st->mu;
-    in.xi = st->xi;
-    in.eta = st->eta;
-    in.phi = st->phi;
-    in.V = st->V;
-    in.bound = a->opt.bound;
-    in.flex = a->opt.flex;
-    in.friction = a->opt.slip_friction ? &a->opt.friction : NULL;
+    const rw_fastsim_input in = {.a = st->a,
+                                 .b = st->b,
+                                 .G = st->G > 0.0 ? st->G : pair_G(a->wm, a->rm),
+                                 .nu = st->nu > 0.0 ? st->nu : 0.5 * (a->wm->poisson + a->rm->poisson),
+                                 .N = st->N,
+                                 .mu = st->mu,
+                                 .xi = st->xi,
+                                 .eta = st->eta,
+                                 .phi = st->phi,
+                                 .V = st->V,
+                                 .bound = a->opt.bound,
+                                 .flex = a->opt.flex,
+                                 .friction = a->opt.slip_friction ? &a->opt.friction : NULL};
     return in;
 }
 
