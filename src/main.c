@@ -43,7 +43,7 @@ static const rw_command commands[] = {
 
 enum {
     O_OUT = 1, O_SET, O_THREADS, O_CHECK, O_RESUME, O_SWEEP, O_TASK_INDEX, O_LIST_TASKS, O_QUIET, O_VERBOSE,
-    O_HELP_CONFIG, O_MARKDOWN, O_HELP, O_VERSION
+    O_HELP_CONFIG, O_MARKDOWN
 };
 
 static const rw_cli_option main_options[] = {
@@ -65,61 +65,66 @@ static const rw_cli_option main_options[] = {
     {"verbose", 'v', 0, O_VERBOSE, NULL, "debug messages"},
     {"help-config", 0, 0, O_HELP_CONFIG, NULL, "list every configuration key: type, unit, range, default"},
     {"markdown", 0, 0, O_MARKDOWN, NULL, "with --help-config: print it as Markdown (docs/config.md)"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
-    {"version", 'V', 0, O_VERSION, NULL, "print the version"},
 };
 
-static void print_help(FILE *out)
+static const char help_head[] =
+    "railwear " RW_VERSION " - wheel and rail wear and rolling contact fatigue over service life\n"
+    "\n"
+    "Usage:\n"
+    "  railwear [options] CONFIG        run the campaign of a case file\n"
+    "  railwear COMMAND [args]          run a tool (railwear COMMAND --help)\n"
+    "  railwear help [COMMAND]          this text, or the help of COMMAND\n"
+    "\n"
+    "What it does:\n"
+    "  For the vehicle, line, track and materials described in CONFIG (YAML), railwear\n"
+    "  simulates vehicle-track dynamics, finds the wheel-rail contact points, solves\n"
+    "  the contact (Hertz + Kalker/FASTSIM), accumulates wear (USFD / Archard) and\n"
+    "  fatigue damage, and updates the wheel and rail profiles step by step over the\n"
+    "  mileage.  Results: profile evolution, wear depths, reference dimensions, plots.\n"
+    "\n"
+    "Commands:\n";
+
+static const char help_after[] =
+    "\n"
+    "Outputs:\n"
+    "  Everything goes to the output directory: step CSVs, summary.json, plots/*.png,\n"
+    "  report.md and run.json (version, configuration hash, start and end time, wall\n"
+    "  time, list of files).  Each file is written to a temporary name and renamed, so\n"
+    "  an interrupted run leaves no half-written file; Ctrl-C (or SIGTERM) stops at the\n"
+    "  next step boundary after a checkpoint, and --resume continues from it.\n"
+    "  Messages and progress go to stderr; --check and --help-config print to stdout.\n"
+    "\n"
+    "Exit status:\n"
+    "  0 success   1 usage error   2 bad input (configuration or data file)\n"
+    "  3 numerical failure   4 I/O failure   130 interrupted (SIGINT)   143 (SIGTERM)\n"
+    "\n"
+    "Examples:\n"
+    "  railwear --check config/florence_tram.yaml\n"
+    "  railwear config/florence_tram.yaml --out out/florence --threads 8\n"
+    "  railwear config/florence_tram.yaml --set vehicle.wheel_radius=0.33 --quiet\n"
+    "  railwear --help-config | less\n"
+    "  railwear --sweep sweep.yaml --list-tasks\n"
+    "  railwear config/florence_tram.yaml --sweep sweep.yaml --task-index 3 --out out/sw\n"
+    "  railwear collect out/sw --out out/sw/collect.csv\n"
+    "  railwear contact --help\n"
+    "  railwear line data/lines/tram_loop.geojson --json\n"
+    "\n"
+    "Documentation: README.md, docs/architecture.md, docs/config.md (make docs).\n";
+
+/* The text before the options: help_head and the list of commands (help_text_init). */
+static char help_text[sizeof help_head + N_COMMANDS * 160 + 32];
+
+static const rw_cli_help main_help = {help_text, main_options, RW_CLI_NOPTS(main_options), help_after,
+                                      "railwear " RW_VERSION};
+
+static void help_text_init(void)
 {
-    fprintf(out,
-            "railwear %s - wheel and rail wear and rolling contact fatigue over service life\n"
-            "\n"
-            "Usage:\n"
-            "  railwear [options] CONFIG        run the campaign of a case file\n"
-            "  railwear COMMAND [args]          run a tool (railwear COMMAND --help)\n"
-            "  railwear help [COMMAND]          this text, or the help of COMMAND\n"
-            "\n"
-            "What it does:\n"
-            "  For the vehicle, line, track and materials described in CONFIG (YAML), railwear\n"
-            "  simulates vehicle-track dynamics, finds the wheel-rail contact points, solves\n"
-            "  the contact (Hertz + Kalker/FASTSIM), accumulates wear (USFD / Archard) and\n"
-            "  fatigue damage, and updates the wheel and rail profiles step by step over the\n"
-            "  mileage.  Results: profile evolution, wear depths, reference dimensions, plots.\n"
-            "\n"
-            "Commands:\n",
-            RW_VERSION);
-    for (size_t i = 0; i < N_COMMANDS; i++)
-        fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].help);
-    fprintf(out,
-            "\n"
-            "Options (main job):\n");
-    rw_cli_print_options(out, main_options, RW_CLI_NOPTS(main_options));
-    fprintf(out,
-            "\n"
-            "Outputs:\n"
-            "  Everything goes to the output directory: step CSVs, summary.json, plots/*.png,\n"
-            "  report.md and run.json (version, configuration hash, start and end time, wall\n"
-            "  time, list of files).  Each file is written to a temporary name and renamed, so\n"
-            "  an interrupted run leaves no half-written file; Ctrl-C (or SIGTERM) stops at the\n"
-            "  next step boundary after a checkpoint, and --resume continues from it.\n"
-            "  Messages and progress go to stderr; --check and --help-config print to stdout.\n"
-            "\n"
-            "Exit status:\n"
-            "  0 success   1 usage error   2 bad input (configuration or data file)\n"
-            "  3 numerical failure   4 I/O failure   130 interrupted (SIGINT)   143 (SIGTERM)\n"
-            "\n"
-            "Examples:\n"
-            "  railwear --check config/florence_tram.yaml\n"
-            "  railwear config/florence_tram.yaml --out out/florence --threads 8\n"
-            "  railwear config/florence_tram.yaml --set vehicle.wheel_radius=0.33 --quiet\n"
-            "  railwear --help-config | less\n"
-            "  railwear --sweep sweep.yaml --list-tasks\n"
-            "  railwear config/florence_tram.yaml --sweep sweep.yaml --task-index 3 --out out/sw\n"
-            "  railwear collect out/sw --out out/sw/collect.csv\n"
-            "  railwear contact --help\n"
-            "  railwear line data/lines/tram_loop.geojson --json\n"
-            "\n"
-            "Documentation: README.md, docs/architecture.md, docs/config.md (make docs).\n");
+    size_t n = (size_t)snprintf(help_text, sizeof help_text, "%s", help_head);
+    for (size_t i = 0; i < N_COMMANDS && n < sizeof help_text; i++)
+        n += (size_t)snprintf(help_text + n, sizeof help_text - n, "  %-10s %s\n", commands[i].name,
+                              commands[i].help);
+    if (n < sizeof help_text)
+        snprintf(help_text + n, sizeof help_text - n, "\nOptions (main job):\n");
 }
 
 static int usage_error(const char *fmt, const char *arg)
@@ -339,7 +344,7 @@ static int run_command(int argc, char **argv)
         char *sub[] = {argv[2], (char *)"--help", NULL};
         return cmd->run(2, sub);
     }
-    print_help(stdout);
+    rw_cli_print_help(stdout, &main_help);
     return 0;
 }
 
@@ -349,12 +354,7 @@ static int take_arg(main_args *a, const rw_cli_parser *p, int id)
     rw_run_options *opt = &a->opt;
     const char *v = p->value;
     switch (id) {
-    case O_HELP:
-        print_help(stdout);
-        return 0;
-    case O_VERSION:
-        printf("railwear %s\n", RW_VERSION);
-        return 0;
+    case RW_CLI_HELP: return 0;
     case O_OUT:
         if (!v || !v[0])
             return usage_error("%s needs a directory", "--out");
@@ -405,7 +405,7 @@ static int take_arg(main_args *a, const rw_cli_parser *p, int id)
 static int parse_args(main_args *a, int argc, char **argv)
 {
     rw_cli_parser p;
-    rw_cli_begin(&p, main_options, RW_CLI_NOPTS(main_options), argc, argv);
+    rw_cli_begin(&p, &main_help, argc, argv);
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
         int rc = take_arg(a, &p, id);
         if (rc != GO_ON)
@@ -468,6 +468,7 @@ int main(int argc, char **argv)
 {
     static main_args a;
     rw_error_init_gsl();
+    help_text_init();
     if (rw_signal_install() < 0)
         rw_log_warn("%s", rw_error_message());
     int rc = run_command(argc, argv);

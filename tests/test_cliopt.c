@@ -11,7 +11,7 @@
 #include "railwear/cliopt.h"
 #include "railwear/error.h"
 
-enum { O_OUT = 1, O_SET, O_SWEEP, O_QUIET, O_GEN, O_HELP };
+enum { O_OUT = 1, O_SET, O_SWEEP, O_QUIET, O_GEN };
 
 static const rw_cli_option table[] = {
     {"out", 'o', 1, O_OUT, "DIR", "output directory"},
@@ -20,8 +20,9 @@ static const rw_cli_option table[] = {
     {"quiet", 'q', 0, O_QUIET, NULL, "no messages"},
     {NULL, 0, 0, 0, NULL, "Tools:"},
     {"generate", 0, 1, O_GEN, "NAME OUT_FILE", "write one"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
+
+static const rw_cli_help help = RW_CLI_HELP_OF(NULL, table, NULL);
 
 /* Parse the words after "cmd" and write what came back, one "id:value" or
  * "?text" / "missing:text" / "arg:value" a word, into out. */
@@ -33,7 +34,7 @@ static void parse(char *out, size_t n, int argc, const char **words)
         argv[i + 1] = (char *)words[i];
     argv[argc + 1] = NULL;
     rw_cli_parser p;
-    rw_cli_begin(&p, table, RW_CLI_NOPTS(table), argc + 1, argv);
+    rw_cli_begin(&p, &help, argc + 1, argv);
     out[0] = '\0';
     size_t used = 0;
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
@@ -43,6 +44,8 @@ static void parse(char *out, size_t n, int argc, const char **words)
             used += snprintf(out + used, n - used, "?%s ", p.text);
         else if (id == RW_CLI_ARG)
             used += snprintf(out + used, n - used, "arg:%s ", p.value);
+        else if (id == RW_CLI_HELP)
+            used += snprintf(out + used, n - used, "help ");
         else
             used += snprintf(out + used, n - used, "%d:%s ", id, p.value ? p.value : "");
         assert_true(used < n);
@@ -81,7 +84,8 @@ static void test_abbreviations(void **state)
     (void)state;
     PARSE("4: 3:f ", "--qu", "--sw", "f");             /* a unique prefix */
     PARSE("?--s arg:x ", "--s", "x");                  /* set or sweep: ambiguous */
-    PARSE("6: ", "--help");                            /* an exact name is no prefix */
+    PARSE("help ", "--help");                          /* an exact name is no prefix */
+    PARSE("help ", "-h");
 }
 
 static void test_errors(void **state)
@@ -101,7 +105,7 @@ static void test_take_and_restart(void **state)
     char *argv[] = {(char *)"cmd", (char *)"--generate", (char *)"s1002", (char *)"out.txt", (char *)"-q", NULL};
     rw_cli_parser p;
     for (int round = 0; round < 2; round++) { /* a second parse starts afresh */
-        rw_cli_begin(&p, table, RW_CLI_NOPTS(table), 5, argv);
+        rw_cli_begin(&p, &help, 5, argv);
         assert_int_equal(rw_cli_next(&p), O_GEN);
         assert_string_equal(p.value, "s1002");
         assert_string_equal(p.text, "--generate");
@@ -122,7 +126,8 @@ static void test_too_many_options(void **state)
     char *argv[] = {(char *)"cmd", (char *)"--same", NULL};
     rw_error_clear();
     rw_cli_parser p;
-    rw_cli_begin(&p, big, RW_CLI_NOPTS(big), 2, argv);
+    const rw_cli_help big_help = RW_CLI_HELP_OF(NULL, big, NULL);
+    rw_cli_begin(&p, &big_help, 2, argv);
     assert_int_equal(rw_error_code(), RW_EINTERNAL);
     assert_int_equal(rw_cli_next(&p), RW_CLI_UNKNOWN); /* it knows no option */
 }
@@ -134,11 +139,13 @@ static void test_help_list(void **state)
     size_t len = 0;
     FILE *fp = open_memstream(&buf, &len);
     assert_non_null(fp);
-    rw_cli_print_options(fp, table, RW_CLI_NOPTS(table));
+    const rw_cli_help h = {"Usage: cmd\n", table, RW_CLI_NOPTS(table), "End.\n", "cmd 1.0"};
+    rw_cli_print_help(fp, &h);
     fclose(fp);
     /* one column after the widest entry up to 26 characters ("      --set KEY=VALUE", 21);
      * a wider one has its help on the next line */
-    assert_string_equal(buf, "  -o, --out DIR        output directory\n"
+    assert_string_equal(buf, "Usage: cmd\n"
+                             "  -o, --out DIR        output directory\n"
                              "      --set KEY=VALUE  an override\n"
                              "                       (repeatable)\n"
                              "      --sweep FILE     a sweep\n"
@@ -146,7 +153,9 @@ static void test_help_list(void **state)
                              "Tools:\n"
                              "      --generate NAME OUT_FILE\n"
                              "                       write one\n"
-                             "  -h, --help           this text\n");
+                             "  -h, --help           this text\n"
+                             "  -V, --version        print the version\n"
+                             "End.\n");
     free(buf);
 }
 
@@ -172,7 +181,7 @@ static void test_next_strict(void **state)
     (void)state;
     char *argv[] = {(char *)"cmd", (char *)"-q", (char *)"--out", NULL};
     rw_cli_parser p;
-    rw_cli_begin(&p, table, RW_CLI_NOPTS(table), 3, argv);
+    rw_cli_begin(&p, &help, 3, argv);
     assert_int_equal(rw_cli_next_strict(&p), O_QUIET);
     assert_int_equal(rw_cli_next_strict(&p), RW_CLI_UNKNOWN);
     assert_string_equal(p.text, "--out");
@@ -193,6 +202,8 @@ static const rw_cli_option case_table[] = {
     {"quiet", 'q', 0, RW_CLI_CASE_QUIET, NULL, "quiet"},
 };
 
+static const rw_cli_help case_help = RW_CLI_HELP_OF(NULL, case_table, NULL);
+
 static int case_take(void *ctx, const rw_cli_parser *p, int id)
 {
     double *noise = ctx;
@@ -210,7 +221,7 @@ static int case_parse(rw_cli_case *c, double *noise, int argc, const char **word
     memset(c, 0, sizeof *c);
     c->cmd = "t";
     *noise = -1;
-    return rw_cli_case_parse(c, case_table, RW_CLI_NOPTS(case_table), argc + 1, argv, case_take, noise);
+    return rw_cli_case_parse(c, &case_help, argc + 1, argv, case_take, noise);
 }
 
 static void test_case_commands(void **state)
@@ -237,6 +248,8 @@ static void test_case_commands(void **state)
     assert_true(noise == -1);
     const char *listing[] = {"--list", "--bogus"};
     assert_int_equal(case_parse(&c, &noise, 2, listing), 0);
+    const char *help_first[] = {"-h", "--bogus"}; /* the help printed: status 0 */
+    assert_int_equal(case_parse(&c, &noise, 2, help_first), 0);
 }
 
 int main(void)

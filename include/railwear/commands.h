@@ -10,8 +10,8 @@
 /* One wheel–rail contact, computed and printed (src/cli/rw_cmd_contact.c). */
 int rw_cmd_contact(int argc, char **argv);
 /* The contact patches of a wheelset from real profiles (src/cli/rw_cmd_contact_profiles.c):
- * railwear contact --wheel FILE --rail FILE ... */
-int rw_cmd_contact_profiles(int argc, char **argv);
+ * railwear contact --wheel FILE --rail FILE ...; 0, or the error (rw_cmd_contact prints it). */
+int rw_contact_profiles_run(int argc, char **argv);
 /* Profile tools: generate, inspect, reference dimensions (src/cli/rw_cmd_profile.c). */
 int rw_cmd_profile(int argc, char **argv);
 /* Check a measured track-irregularity record, its PSD figure (src/cli/rw_cmd_irregularity.c). */

@@ -9,6 +9,17 @@
 
 #include "railwear/error.h"
 
+/* The options every command has: --help, and --version where the help names a version. */
+static const rw_cli_option std_options[] = {
+    {"help", 'h', 0, RW_CLI_HELP, NULL, "this text"},
+    {"version", 'V', 0, RW_CLI_HELP, NULL, "print the version"},
+};
+
+static size_t n_std(const rw_cli_help *h)
+{
+    return h->version ? 2 : 1;
+}
+
 /* getopt_long's val of entry k: its letter, else 256 + k (beyond any letter). */
 static int val_of(const rw_cli_option *o, size_t k)
 {
@@ -20,35 +31,44 @@ static const rw_cli_option *option_of_val(const rw_cli_parser *p, int val)
     for (size_t k = 0; k < p->nopts; k++)
         if (p->opts[k].name && val_of(&p->opts[k], k) == val)
             return &p->opts[k];
+    for (size_t k = 0; k < n_std(p->help); k++)
+        if (std_options[k].letter == val)
+            return &std_options[k];
     return NULL;
 }
 
-void rw_cli_begin(rw_cli_parser *p, const rw_cli_option *opts, size_t nopts, int argc, char **argv)
+/* Option o into the getopt_long tables (nl and ns their lengths so far). */
+static void add_option(rw_cli_parser *p, const rw_cli_option *o, int val, size_t *nl, size_t *ns)
 {
+    if (o->letter) {
+        p->letters[(*ns)++] = o->letter;
+        if (o->has_value)
+            p->letters[(*ns)++] = ':';
+    }
+    p->longs[(*nl)++] = (struct option){o->name, o->has_value ? required_argument : no_argument, NULL, val};
+}
+
+void rw_cli_begin(rw_cli_parser *p, const rw_cli_help *help, int argc, char **argv)
+{
+    size_t nopts = help->nopts;
     memset(p, 0, sizeof *p);
     if (nopts > RW_CLI_MAX_OPTIONS) {
         RW_ERROR(RW_EINTERNAL, "%zu options, at most %d", nopts, RW_CLI_MAX_OPTIONS);
         nopts = 0;
     }
-    p->opts = opts;
+    p->help = help;
+    p->opts = help->opts;
     p->nopts = nopts;
     p->argc = argc;
     p->argv = argv;
     size_t nl = 0, ns = 0;
     p->letters[ns++] = '-'; /* the other arguments in order, as 1 (RETURN_IN_ORDER) */
     p->letters[ns++] = ':'; /* a missing value as ':' */
-    for (size_t k = 0; k < nopts; k++) {
-        const rw_cli_option *o = &opts[k];
-        if (!o->name)
-            continue;
-        if (o->letter) {
-            p->letters[ns++] = o->letter;
-            if (o->has_value)
-                p->letters[ns++] = ':';
-        }
-        p->longs[nl++] = (struct option){o->name, o->has_value ? required_argument : no_argument, NULL,
-                                         val_of(o, k)};
-    }
+    for (size_t k = 0; k < nopts; k++)
+        if (p->opts[k].name)
+            add_option(p, &p->opts[k], val_of(&p->opts[k], k), &nl, &ns);
+    for (size_t k = 0; k < n_std(help); k++)
+        add_option(p, &std_options[k], std_options[k].letter, &nl, &ns);
     p->letters[ns] = '\0';
     p->longs[nl] = (struct option){NULL, 0, NULL, 0};
     optind = 0; /* glibc: a full reset, so that every parse in the process starts afresh */
@@ -97,6 +117,13 @@ int rw_cli_next(rw_cli_parser *p)
         return p->option ? p->option->id : RW_CLI_UNKNOWN;
     default:
         p->option = option_of_val(p, c);
+        if (p->option && p->option->id == RW_CLI_HELP) {
+            if (p->option == &std_options[1])
+                printf("%s\n", p->help->version);
+            else
+                rw_cli_print_help(stdout, p->help);
+            return RW_CLI_HELP;
+        }
         p->value = optarg;
         /* the word of the option: before its value when that is the next word */
         p->text = optarg && optind >= 2 && optarg == p->argv[optind - 1] ? p->argv[optind - 2] : written(p, 0);
@@ -127,7 +154,7 @@ static int left_column(char *buf, size_t n, const rw_cli_option *o, int letters)
     return snprintf(buf, n, "  %s--%s%s%s", letters ? "    " : "", o->name, sep, v);
 }
 
-void rw_cli_print_options(FILE *out, const rw_cli_option *opts, size_t nopts)
+static void print_options(FILE *out, const rw_cli_option *opts, size_t nopts)
 {
     enum { WIDEST = 26 };
     char left[128];
@@ -157,6 +184,21 @@ void rw_cli_print_options(FILE *out, const rw_cli_option *opts, size_t nopts)
     }
 }
 
+void rw_cli_print_help(FILE *out, const rw_cli_help *help)
+{
+    rw_cli_option rows[RW_CLI_MAX_OPTIONS + 2];
+    size_t n = 0;
+    for (size_t k = 0; k < help->nopts && k < RW_CLI_MAX_OPTIONS; k++)
+        rows[n++] = help->opts[k];
+    for (size_t k = 0; k < n_std(help); k++)
+        rows[n++] = std_options[k];
+    if (help->text)
+        fputs(help->text, out);
+    print_options(out, rows, n);
+    if (help->after)
+        fputs(help->after, out);
+}
+
 int rw_cli_add_override(rw_cfg_override *ovr, size_t *n, rw_cli_set_storage storage, const char *text)
 {
     if (!text)
@@ -182,7 +224,7 @@ static int case_arg(rw_cli_case *c, const rw_cli_parser *p, int id)
     case RW_CLI_CASE_WHEEL:
         return (c->wheel = v) ? 0 : rw_cli_usage_error(c->cmd, "--wheel needs a wheel name", NULL);
     case RW_CLI_CASE_QUIET: c->quiet = 1; return 0;
-    case RW_CLI_CASE_HELP: c->usage(stdout); return RW_CLI_DONE;
+    case RW_CLI_HELP: return RW_CLI_DONE;
     case RW_CLI_ARG:
         if (c->config)
             return rw_cli_usage_error(c->cmd, "one CONFIG only; unexpected ", v);
@@ -192,11 +234,11 @@ static int case_arg(rw_cli_case *c, const rw_cli_parser *p, int id)
     }
 }
 
-int rw_cli_case_parse(rw_cli_case *c, const rw_cli_option *opts, size_t nopts, int argc, char **argv,
-                      rw_cli_take_fn take, void *ctx)
+int rw_cli_case_parse(rw_cli_case *c, const rw_cli_help *help, int argc, char **argv, rw_cli_take_fn take,
+                      void *ctx)
 {
     rw_cli_parser p;
-    rw_cli_begin(&p, opts, nopts, argc, argv);
+    rw_cli_begin(&p, help, argc, argv);
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
         int rc = take(ctx, &p, id);
         if (rc == RW_CLI_NOT_MINE)

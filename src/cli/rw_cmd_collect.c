@@ -47,38 +47,33 @@ static const char *const wheel_cols[] = {"Sh", "Sd", "qR", "Hb", "Lbe", "Qr", "m
 #define N_STEP_COLS (sizeof step_cols / sizeof step_cols[0])
 #define N_WHEEL_COLS (sizeof wheel_cols / sizeof wheel_cols[0])
 
-enum { O_OUT = 1, O_PARTIAL, O_HELP };
+enum { O_OUT = 1, O_PARTIAL };
 
 static const rw_cli_option options[] = {
     {"out", 'o', 1, O_OUT, "FILE", "write the table to FILE (atomically) instead of stdout"},
     {"partial", 0, 0, O_PARTIAL, NULL,
      "collect the finished tasks even when others are missing or\nunfinished (they are listed on stderr)"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
 
-static void print_usage(FILE *out)
-{
-    fprintf(out,
-            "Usage: railwear collect DIR... [--out FILE.csv] [--partial]\n"
-            "\n"
-            "Merge the results of the tasks of a sweep into one CSV table: one row per task\n"
-            "and wheel step.  Each DIR is a task directory (it holds task.json) or the output\n"
-            "directory of a sweep (its subdirectories are the tasks).\n"
-            "\n"
-            "Columns: task (index), the values of the sweep keys, rail_step, wheel_step,\n"
-            "mileage_km, max_wear_mm (deepest wheel wear over all wheels), then the reported\n"
-            "wheel's Sh, Sd, qR, Hb, Lbe, Qr (mm) and max_crack_mm.\n"
-            "\n"
-            "Options:\n");
-    rw_cli_print_options(out, options, RW_CLI_NOPTS(options));
-    fprintf(out,
-            "\n"
-            "Exit status: 0 ok, 1 usage, 2 missing or unfinished tasks (without --partial)\n"
-            "or a damaged file, 4 I/O error.\n"
-            "\n"
-            "Example:\n"
-            "  railwear collect out/sweep --out out/sweep/collect.csv\n");
-}
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "Usage: railwear collect DIR... [--out FILE.csv] [--partial]\n"
+    "\n"
+    "Merge the results of the tasks of a sweep into one CSV table: one row per task\n"
+    "and wheel step.  Each DIR is a task directory (it holds task.json) or the output\n"
+    "directory of a sweep (its subdirectories are the tasks).\n"
+    "\n"
+    "Columns: task (index), the values of the sweep keys, rail_step, wheel_step,\n"
+    "mileage_km, max_wear_mm (deepest wheel wear over all wheels), then the reported\n"
+    "wheel's Sh, Sd, qR, Hb, Lbe, Qr (mm) and max_crack_mm.\n"
+    "\n"
+    "Options:\n",
+    options,
+    "\n"
+    "Exit status: 0 ok, 1 usage, 2 missing or unfinished tasks (without --partial)\n"
+    "or a damaged file, 4 I/O error.\n"
+    "\n"
+    "Example:\n"
+    "  railwear collect out/sweep --out out/sweep/collect.csv\n");
 
 /* ---------------------------------------------------------------- JSON via libyaml */
 
@@ -517,11 +512,10 @@ int rw_cmd_collect(int argc, char **argv)
     }
     int status = 0;
     rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&p, &help, argc, argv);
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
         switch (id) {
-        case O_HELP:
-            print_usage(stdout);
+        case RW_CLI_HELP:
             free(dirs);
             return 0;
         case O_OUT:
@@ -543,7 +537,7 @@ int rw_cmd_collect(int argc, char **argv)
     }
     if (ndirs == 0) {
         fprintf(stderr, "railwear collect: error: no DIR given\n");
-        print_usage(stderr);
+        rw_cli_print_help(stderr, &help);
         free(dirs);
         return 1;
     }

@@ -29,7 +29,7 @@ enum {
 
 /* Option ids: K_* + 1 for the values, then the others. */
 #define KID(k) ((k) + 1)
-enum { O_MAPS = KID(K_COUNT), O_JSON, O_HELP };
+enum { O_MAPS = KID(K_COUNT), O_JSON };
 
 static const rw_cli_option options[] = {
     {NULL, 0, 0, 0, NULL, "Load and patch (give --a and --b, or the geometry --R --r-rail [--r-wheel --angle]):"},
@@ -65,7 +65,6 @@ static const rw_cli_option options[] = {
     {"maps", 0, 1, O_MAPS, "DIR",
      "FASTSIM per-cell maps in DIR: contact_maps.png and CSV (pressure, traction, slip,\n"
      "stick) and per-strip reductions (strips.csv)"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
 
 /* The name of value k: its option's (also its key in FILE.yaml). */
@@ -126,21 +125,17 @@ typedef struct contact_opts {
     const char *file;
 } contact_opts;
 
-static void usage(FILE *out)
-{
-    fprintf(out,
-            "Usage: railwear contact [options] [FILE.yaml]\n"
-            "\n"
-            "One wheel-rail contact: Hertz ellipse, Kalker creep coefficients and the creep\n"
-            "forces on the wheel.  SI units throughout.  FILE.yaml may hold the same names as\n"
-            "the options (N: 80000, r-rail: 0.3, law: polach, ...); options override it.\n"
-            "\n");
-    rw_cli_print_options(out, options, RW_CLI_NOPTS(options));
-    fprintf(out,
-            "\n"
-            "Example:\n"
-            "  railwear contact --N 80e3 --R 0.46 --r-rail 0.3 --mu 0.3 --xi 1e-3 --phi 0.1\n");
-}
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "Usage: railwear contact [options] [FILE.yaml]\n"
+    "\n"
+    "One wheel-rail contact: Hertz ellipse, Kalker creep coefficients and the creep\n"
+    "forces on the wheel.  SI units throughout.  FILE.yaml may hold the same names as\n"
+    "the options (N: 80000, r-rail: 0.3, law: polach, ...); options override it.\n"
+    "\n",
+    options,
+    "\n"
+    "Example:\n"
+    "  railwear contact --N 80e3 --R 0.46 --r-rail 0.3 --mu 0.3 --xi 1e-3 --phi 0.1\n");
 
 /* Re-raise the current error message under another code (usage vs input). */
 static int recode(int code)
@@ -214,17 +209,16 @@ static int load_file(contact_opts *o, const char *path)
 
 /* The file first, so that the options override it: the first pass finds --help and
  * FILE (an unknown long option is taken to have its value in the next word, unless
- * it has one after '='), the second sets the options in order. */
-static int parse_args(contact_opts *o, int argc, char **argv, int *help)
+ * it has one after '='), the second sets the options in order.  0, 1 after the
+ * help, or the error. */
+static int parse_args(contact_opts *o, int argc, char **argv)
 {
     const char *file = NULL;
     rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&p, &help, argc, argv);
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
-        if (id == O_HELP) {
-            *help = 1;
-            return 0;
-        }
+        if (id == RW_CLI_HELP)
+            return 1;
         if (id == RW_CLI_UNKNOWN && p.text[1] != '-')
             return RW_ERROR(RW_EUSAGE, "unknown option '%s' (see railwear contact --help)", p.text);
         if (id == RW_CLI_UNKNOWN && !strchr(p.text, '='))
@@ -239,7 +233,7 @@ static int parse_args(contact_opts *o, int argc, char **argv, int *help)
         o->file = file;
         RW_CHECK(load_file(o, file));
     }
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&p, &help, argc, argv);
     for (int id; (id = rw_cli_next(&p)) != RW_CLI_END;) {
         if (p.missing)
             return RW_ERROR(RW_EUSAGE, "option '%s' needs a value", p.text);
@@ -616,12 +610,9 @@ static int run(int argc, char **argv)
     snprintf(o.law, sizeof o.law, "fastsim");
     o.bound = RW_FASTSIM_ELLIPTIC;
     o.flex = RW_FASTSIM_FLEX_THREE;
-    int help = 0;
-    RW_CHECK(parse_args(&o, argc, argv, &help));
-    if (help) {
-        usage(stdout);
-        return 0;
-    }
+    int rc = parse_args(&o, argc, argv);
+    if (rc)
+        return rc < 0 ? rc : 0;
     contact_case c;
     memset(&c, 0, sizeof c);
     RW_CHECK(case_materials(&c, &o));
@@ -631,7 +622,6 @@ static int run(int argc, char **argv)
     if (c.is_fastsim && !(ws = rw_fastsim_ws_new(o.nx, o.ny)))
         return rw_error_code();
     contact_result r;
-    int rc = 0;
     RW_TRY(solve_case(&r, &c, &o, ws));
     if (o.json)
         RW_TRY(print_json(&c, &r, &o));
@@ -649,17 +639,24 @@ cleanup:
     return rc;
 }
 
-int rw_cmd_contact(int argc, char **argv)
+/* Real profiles given: the patches of a wheelset (rw_cmd_contact_profiles.c). */
+static int uses_profiles(int argc, char **argv)
 {
-    for (int i = 1; i < argc; i++) /* real profiles: the patches of a wheelset */
+    for (int i = 1; i < argc; i++)
         if (strncmp(argv[i], "--wheel", 7) == 0 || strncmp(argv[i], "--rail", 6) == 0 ||
             strncmp(argv[i], "--model", 7) == 0)
-            return rw_cmd_contact_profiles(argc, argv);
-    int rc = run(argc, argv);
+            return 1;
+    return 0;
+}
+
+int rw_cmd_contact(int argc, char **argv)
+{
+    int profiles = uses_profiles(argc, argv);
+    int rc = profiles ? rw_contact_profiles_run(argc, argv) : run(argc, argv);
     if (rc < 0) {
         fprintf(stderr, "railwear contact: %s\n", rw_error_message());
         if (rc == RW_EUSAGE)
-            fprintf(stderr, "Try 'railwear contact --help'.\n");
+            fprintf(stderr, "Try 'railwear contact %s--help'.\n", profiles ? "--wheel FILE --rail FILE " : "");
         return rw_error_exit_status(rc);
     }
     return 0;

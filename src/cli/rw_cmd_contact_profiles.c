@@ -50,7 +50,7 @@ typedef struct wheel_ctx {
 
 enum {
     O_WHEEL = 1, O_RAIL, O_MODEL, O_REDUCTION_RULE, O_REDUCTION, O_Y, O_YAW, O_LOAD, O_INCLINATION, O_GAUGE,
-    O_FLANGE_BACK, O_R0, O_E, O_NU, O_STRIPS, O_JSON, O_MAPS, O_HELP
+    O_FLANGE_BACK, O_R0, O_E, O_NU, O_STRIPS, O_JSON, O_MAPS
 };
 
 static const rw_cli_option options[] = {
@@ -73,32 +73,28 @@ static const rw_cli_option options[] = {
     {"json", 0, 0, O_JSON, NULL, "print JSON instead of text"},
     {"maps", 0, 1, O_MAPS, "DIR",
      "draw contact_patches.png there: the profiles with the patches,\nthe patch shapes and the pressure per strip"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
 
-static void usage(FILE *out)
-{
-    fputs("Usage: railwear contact --wheel FILE --rail FILE [options]\n"
-          "\n"
-          "The contact patches of a wheelset with the given wheel profile (both wheels) on a\n"
-          "track with the given rail profile (both rails), at a lateral shift and a yaw: every\n"
-          "contact point of each wheel, its patch and its share of the wheel load.\n"
-          "\n",
-          out);
-    rw_cli_print_options(out, options, RW_CLI_NOPTS(options));
-    fputs(          "\n"
-          "Example (Manchester benchmark geometry, flange contact of the right wheel):\n"
-          "  railwear contact --wheel S1002.prw --rail UIC60.prr --inclination 0 --y -7 --yaw -16.8\n",
-          out);
-}
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "Usage: railwear contact --wheel FILE --rail FILE [options]\n"
+    "\n"
+    "The contact patches of a wheelset with the given wheel profile (both wheels) on a\n"
+    "track with the given rail profile (both rails), at a lateral shift and a yaw: every\n"
+    "contact point of each wheel, its patch and its share of the wheel load.\n"
+    "\n",
+    options,
+    "\n"
+    "Example (Manchester benchmark geometry, flange contact of the right wheel):\n"
+    "  railwear contact --wheel S1002.prw --rail UIC60.prr --inclination 0 --y -7 --yaw -16.8\n");
 
-static int parse_opts(popts *o, int argc, char **argv, int *help)
+/* The options into o: 0, 1 after the help, or the error. */
+static int parse_opts(popts *o, int argc, char **argv)
 {
     *o = (popts){.load = 1e4, .inclination = 0.025, .gauge = 1.435, .flange_back = 1.360, .r0 = 0.46,
                  .E = 2.1e11, .nu = 0.28, .strips = 40, .model = RW_CONTACT_KP, .kp = RW_KP_OPTIONS_INIT};
     const char *extra = NULL;
     rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&p, &help, argc, argv);
     for (int id; (id = rw_cli_next_strict(&p)) != RW_CLI_END;) {
         const char *arg = p.value;
         double v = 0;
@@ -107,7 +103,7 @@ static int parse_opts(popts *o, int argc, char **argv, int *help)
         case O_RAIL: o->rail = arg; break;
         case O_MAPS: o->maps = arg; break;
         case O_JSON: o->json = 1; break;
-        case O_HELP: *help = 1; return 0;
+        case RW_CLI_HELP: return 1;
         case O_MODEL:
             if (strcmp(arg, "kik_piotrowski") == 0)
                 o->model = RW_CONTACT_KP;
@@ -431,20 +427,16 @@ static int write_maps(const char *dir, const wheel_ctx w[2], const popts *o)
     return rc;
 }
 
-static int run(int argc, char **argv)
+int rw_contact_profiles_run(int argc, char **argv)
 {
     popts o;
-    int help = 0;
-    RW_CHECK(parse_opts(&o, argc, argv, &help));
-    if (help) {
-        usage(stdout);
-        return 0;
-    }
+    int rc = parse_opts(&o, argc, argv);
+    if (rc)
+        return rc < 0 ? rc : 0;
     rw_profile *wp = NULL, *rp = NULL;
     rw_wrgeom *g = NULL;
     wheel_ctx w[2];
     memset(w, 0, sizeof w);
-    int rc = 0;
     RW_TRY(rw_profile_load(&wp, o.wheel, RW_PROFILE_WHEEL));
     RW_TRY(rw_profile_load(&rp, o.rail, RW_PROFILE_RAIL));
     rw_wrgeom_params par = RW_WRGEOM_PARAMS_INIT;
@@ -511,16 +503,4 @@ cleanup:
     rw_profile_free(wp);
     rw_profile_free(rp);
     return rc;
-}
-
-int rw_cmd_contact_profiles(int argc, char **argv)
-{
-    int rc = run(argc, argv);
-    if (rc < 0) {
-        fprintf(stderr, "railwear contact: %s\n", rw_error_message());
-        if (rc == RW_EUSAGE)
-            fprintf(stderr, "Try 'railwear contact --wheel FILE --rail FILE --help'.\n");
-        return rw_error_exit_status(rc);
-    }
-    return 0;
 }

@@ -49,36 +49,31 @@ static const rw_cli_option options[] = {
     {"list-effects", 0, 0, O_LIST_EFFECTS, NULL, "print the effect catalogue and exit"},
     {"threads", 'j', 1, O_THREADS, "N", "OpenMP threads of each run"},
     {"quiet", 'q', 0, RW_CLI_CASE_QUIET, NULL, "no progress messages"},
-    {"help", 'h', 0, RW_CLI_CASE_HELP, NULL, "this text"},
 };
 
-static void usage(FILE *fp)
-{
-    fprintf(fp,
-            "usage: railwear diagnose CONFIG --measured FILE [options]\n"
-            "\n"
-            "  Runs the case, compares it with the measurements (gap per quantity, per zone of\n"
-            "  the wheel profile and over mileage), then tries every candidate missing effect of\n"
-            "  the catalogue that the case lacks: screening at a few values, a 1-D Brent fit of\n"
-            "  the best, an AICc score that charges each fitted parameter.  When the winner\n"
-            "  earns its parameter, forward selection adds the next effect that lowers the AICc\n"
-            "  most, refits all named effects jointly (GSL nonlinear least squares), and stops\n"
-            "  when none earns its parameter; each value gets a 95 %% interval, and effects\n"
-            "  correlated beyond 0.9 are reported as confounded.  The model runs as far as the\n"
-            "  measurements reach (wheel steps added up to --max-wheel-steps); values beyond\n"
-            "  it are not compared.  The named effects are written as a corrected\n"
-            "  configuration, rerun, and shown before/after.  Files in the output directory:\n"
-            "  report.md, diagnose.json, corrected.yaml, diagnose.png, runs/ (every model run).\n"
-            "\n"
-            "  FILE: CSV, header line mileage_km,<quantities> with quantities among Hb_mm Lbe_mm\n"
-            "        Qr_mm Sh_mm Sd_mm qR_mm max_wear_mm wear_tread_mm wear_flange_root_mm\n"
-            "        wear_flange_mm wear_flange_tip_mm mean_wear_tread_mm mean_wear_flange_root_mm\n"
-            "        mean_wear_flange_mm mean_wear_flange_tip_mm (mm; every field of a row given)\n"
-            "\n"
-            "options:\n");
-    rw_cli_print_options(fp, options, RW_CLI_NOPTS(options));
-}
-
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "usage: railwear diagnose CONFIG --measured FILE [options]\n"
+    "\n"
+    "  Runs the case, compares it with the measurements (gap per quantity, per zone of\n"
+    "  the wheel profile and over mileage), then tries every candidate missing effect of\n"
+    "  the catalogue that the case lacks: screening at a few values, a 1-D Brent fit of\n"
+    "  the best, an AICc score that charges each fitted parameter.  When the winner\n"
+    "  earns its parameter, forward selection adds the next effect that lowers the AICc\n"
+    "  most, refits all named effects jointly (GSL nonlinear least squares), and stops\n"
+    "  when none earns its parameter; each value gets a 95 % interval, and effects\n"
+    "  correlated beyond 0.9 are reported as confounded.  The model runs as far as the\n"
+    "  measurements reach (wheel steps added up to --max-wheel-steps); values beyond\n"
+    "  it are not compared.  The named effects are written as a corrected\n"
+    "  configuration, rerun, and shown before/after.  Files in the output directory:\n"
+    "  report.md, diagnose.json, corrected.yaml, diagnose.png, runs/ (every model run).\n"
+    "\n"
+    "  FILE: CSV, header line mileage_km,<quantities> with quantities among Hb_mm Lbe_mm\n"
+    "        Qr_mm Sh_mm Sd_mm qR_mm max_wear_mm wear_tread_mm wear_flange_root_mm\n"
+    "        wear_flange_mm wear_flange_tip_mm mean_wear_tread_mm mean_wear_flange_root_mm\n"
+    "        mean_wear_flange_mm mean_wear_flange_tip_mm (mm; every field of a row given)\n"
+    "\n"
+    "options:\n",
+    options, NULL);
 
 static void list_effects(FILE *fp)
 {
@@ -154,7 +149,7 @@ static int take_arg(void *ctx, const rw_cli_parser *p, int id)
 /* The arguments into a: RW_CLI_RUN, or the exit status. */
 static int parse_args(diagnose_args *a, int argc, char **argv)
 {
-    int rc = rw_cli_case_parse(&a->c, options, RW_CLI_NOPTS(options), argc, argv, take_arg, a);
+    int rc = rw_cli_case_parse(&a->c, &help, argc, argv, take_arg, a);
     if (rc != RW_CLI_RUN)
         return rc;
     if (!a->o.measured_path)
@@ -190,7 +185,7 @@ static void print_report(const char *out_dir)
 
 int rw_cmd_diagnose(int argc, char **argv)
 {
-    static diagnose_args a = {.c = {.cmd = CMD, .usage = usage}, .o = RW_DIAGNOSE_OPTIONS_INIT};
+    static diagnose_args a = {.c = {.cmd = CMD}, .o = RW_DIAGNOSE_OPTIONS_INIT};
     static rw_diagnose_result res;
     int rc = parse_args(&a, argc, argv);
     if (rc != RW_CLI_RUN)

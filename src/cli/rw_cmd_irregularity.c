@@ -20,7 +20,7 @@
 
 static const char *const band_names[] = {"d1", "d2", "d1_d2", "raw"};
 
-enum { O_BAND = 1, O_PLOT, O_BASE, O_TOLERANCE, O_HALF_GAUGE, O_HELP };
+enum { O_BAND = 1, O_PLOT, O_BASE, O_TOLERANCE, O_HALF_GAUGE };
 
 static const rw_cli_option options[] = {
     {"band", 0, 1, O_BAND, "B", "EN 13848-1 band: d1 3-25 m (default), d2 25-70 m, d1_d2, raw"},
@@ -28,21 +28,17 @@ static const rw_cli_option options[] = {
     {"base", 0, 1, O_BASE, "MM", "base of the recorded cross level (default 1500)"},
     {"tolerance", 0, 1, O_TOLERANCE, "F", "allowed relative deviation of a chainage step (default 0.05)"},
     {"half-gauge", 0, 1, O_HALF_GAUGE, "M", "half the model's rail spacing b (default 0.75)"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
 
-static void usage(FILE *fp)
-{
-    fprintf(fp,
-            "usage: railwear irregularity FILE [--band d1|d2|d1_d2|raw] [--plot PNG] [--base MM]\n"
-            "                             [--tolerance F] [--half-gauge M]\n"
-            "\n"
-            "  Read a measured track-irregularity CSV as a case's `irregularity.measured` does\n"
-            "  (columns and conventions: docs/fielddata.md), check its sampling, band-pass it,\n"
-            "  and print the grid and the rms of each channel in the band.\n"
-            "\n");
-    rw_cli_print_options(fp, options, RW_CLI_NOPTS(options));
-}
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "usage: railwear irregularity FILE [--band d1|d2|d1_d2|raw] [--plot PNG] [--base MM]\n"
+    "                             [--tolerance F] [--half-gauge M]\n"
+    "\n"
+    "  Read a measured track-irregularity CSV as a case's `irregularity.measured` does\n"
+    "  (columns and conventions: docs/fielddata.md), check its sampling, band-pass it,\n"
+    "  and print the grid and the rms of each channel in the band.\n"
+    "\n",
+    options, NULL);
 
 typedef struct irr_opts {
     const char *file, *plot;
@@ -50,15 +46,16 @@ typedef struct irr_opts {
     double b;
 } irr_opts;
 
-static int parse(int argc, char **argv, irr_opts *io, int *help)
+/* The arguments into io: 0, 1 after the help, or the error. */
+static int parse(int argc, char **argv, irr_opts *io)
 {
     int nfiles = 0;
     rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&p, &help, argc, argv);
     for (int id; (id = rw_cli_next_strict(&p)) != RW_CLI_END;) {
         double v = 0;
         switch (id) {
-        case O_HELP: *help = 1; return 0;
+        case RW_CLI_HELP: return 1;
         case O_PLOT: io->plot = p.value; break;
         case O_BAND: {
             int k = 0;
@@ -194,16 +191,13 @@ cleanup:
 int rw_cmd_irregularity(int argc, char **argv)
 {
     irr_opts io = {.o = RW_IRRMEAS_OPTS_INIT, .b = 0.75};
-    int help = 0;
     rw_error_init_gsl();
-    int rc = parse(argc, argv, &io, &help);
-    if (help) {
-        usage(stdout);
+    int rc = parse(argc, argv, &io);
+    if (rc > 0)
         return 0;
-    }
     if (rc < 0) {
         fprintf(stderr, "railwear " CMD ": error: %s\n", rw_error_message());
-        usage(stderr);
+        rw_cli_print_help(stderr, &help);
         return rw_error_exit_status(rc);
     }
     rc = run(&io);

@@ -14,7 +14,7 @@
 
 enum {
     O_TOLERANCE = 1, O_MAX_JUMP, O_MIN_RADIUS, O_MIN_LENGTH, O_STRAIGHT_RADIUS, O_STATION_OFFSET, O_STEP,
-    O_KNOT_SPACING, O_SAMPLES, O_JSON, O_HELP
+    O_KNOT_SPACING, O_SAMPLES, O_JSON
 };
 
 static const rw_cli_option options[] = {
@@ -28,33 +28,28 @@ static const rw_cli_option options[] = {
     {"knot-spacing", 0, 1, O_KNOT_SPACING, "M", "smoothing-spline knot spacing, m (2)"},
     {"samples", 0, 1, O_SAMPLES, "FILE", "also write the samples and the model's curvature as CSV"},
     {"json", 0, 0, O_JSON, NULL, "print JSON instead of the table"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
 
-static void usage(FILE *out)
-{
-    fputs("Usage: railwear line FILE [options]\n"
-          "\n"
-          "Recognise the sections (straight, clothoid transition, circular curve) of a line\n"
-          "from field data and print them with the curvature residual of each (RMS and\n"
-          "largest difference between the line model's curvature and the samples).\n"
-          "FILE is one of (docs/lines.md):\n"
-          "  *.csv with chainage_m and curvature_1pm or radius_m (> 0 turning left; a\n"
-          "        straight is 0 curvature or an empty / inf radius), optional cant_mm,\n"
-          "        gauge_mm, speed_limit_kmh\n"
-          "  *.csv with x_m, y_m   projected coordinates in running order\n"
-          "  *.geojson, *.json     one LineString in WGS 84 lon/lat (bare, a Feature or in a\n"
-          "                        FeatureCollection) and Point features named as stations\n"
-          "A case uses the same file with  line: {geometry: FILE}  in place of line.sections;\n"
-          "the options below are the keys of line.geometry_fit.\n"
-          "\n",
-          out);
-    rw_cli_print_options(out, options, RW_CLI_NOPTS(options));
-    fputs("\n"
-          "Example:\n"
-          "  railwear line data/lines/tram_loop.geojson\n",
-          out);
-}
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "Usage: railwear line FILE [options]\n"
+    "\n"
+    "Recognise the sections (straight, clothoid transition, circular curve) of a line\n"
+    "from field data and print them with the curvature residual of each (RMS and\n"
+    "largest difference between the line model's curvature and the samples).\n"
+    "FILE is one of (docs/lines.md):\n"
+    "  *.csv with chainage_m and curvature_1pm or radius_m (> 0 turning left; a\n"
+    "        straight is 0 curvature or an empty / inf radius), optional cant_mm,\n"
+    "        gauge_mm, speed_limit_kmh\n"
+    "  *.csv with x_m, y_m   projected coordinates in running order\n"
+    "  *.geojson, *.json     one LineString in WGS 84 lon/lat (bare, a Feature or in a\n"
+    "                        FeatureCollection) and Point features named as stations\n"
+    "A case uses the same file with  line: {geometry: FILE}  in place of line.sections;\n"
+    "the options below are the keys of line.geometry_fit.\n"
+    "\n",
+    options,
+    "\n"
+    "Example:\n"
+    "  railwear line data/lines/tram_loop.geojson\n");
 
 typedef struct lopts {
     const char *file, *samples;
@@ -62,18 +57,19 @@ typedef struct lopts {
     rw_linegeo_options geo;
 } lopts;
 
-static int parse_opts(lopts *o, int argc, char **argv, int *help)
+/* The options into o: 0, 1 after the help, or the error. */
+static int parse_opts(lopts *o, int argc, char **argv)
 {
     *o = (lopts){.geo = RW_LINEGEO_OPTIONS_INIT};
     const char *extra = NULL;
     rw_cli_parser p;
-    rw_cli_begin(&p, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&p, &help, argc, argv);
     for (int id; (id = rw_cli_next_strict(&p)) != RW_CLI_END;) {
         double v = 0;
         switch (id) {
         case O_JSON: o->json = 1; break;
         case O_SAMPLES: o->samples = p.value; break;
-        case O_HELP: *help = 1; return 0;
+        case RW_CLI_HELP: return 1;
         case RW_CLI_ARG:
             if (!o->file)
                 o->file = p.value;
@@ -113,6 +109,52 @@ static const char *type_name(const rw_line_section *q)
     return q->type == RW_LINE_STRAIGHT ? "straight" : q->type == RW_LINE_TRANSITION ? "transition" : "curve";
 }
 
+static void section_json(rw_json *j, const rw_linegeo *g, size_t i)
+{
+    const rw_line_section *q = &g->sections[i];
+    const rw_linegeo_fit *f = &g->fit[i];
+    rw_json_kv_string(j, "type", type_name(q));
+    rw_json_kv_number(j, "start_m", f->start);
+    rw_json_kv_number(j, "length_m", q->length);
+    if (q->type == RW_LINE_CURVE) {
+        rw_json_kv_number(j, "radius_m", q->radius);
+        rw_json_kv_string(j, "direction", q->direction == RW_LINE_LEFT ? "left" : "right");
+        rw_json_kv_number(j, "cant_mm", q->cant * 1e3);
+    }
+    rw_json_kv_number(j, "curvature_begin_1pm", f->k_beg);
+    rw_json_kv_number(j, "curvature_end_1pm", f->k_end);
+    rw_json_kv_number(j, "rms_1pm", f->rms);
+    rw_json_kv_number(j, "max_1pm", f->max);
+    rw_json_kv_int(j, "samples", (long long)f->nsamples);
+}
+
+static void station_json(rw_json *j, const rw_linegeo *g, size_t i)
+{
+    rw_json_kv_string(j, "name", g->stations[i].name);
+    rw_json_kv_number(j, "position_m", g->stations[i].position);
+}
+
+static void limit_json(rw_json *j, const rw_linegeo *g, size_t i)
+{
+    rw_json_kv_number(j, "from_m", g->limits[i].from);
+    rw_json_kv_number(j, "to_m", g->limits[i].to);
+    rw_json_kv_number(j, "speed_kmh", g->limits[i].speed * 3.6);
+}
+
+/* "key": [n objects, item i's fields by item]. */
+static void json_list(rw_json *j, const char *key, const rw_linegeo *g, size_t n,
+                      void (*item)(rw_json *, const rw_linegeo *, size_t))
+{
+    rw_json_key(j, key);
+    rw_json_begin_array(j);
+    for (size_t i = 0; i < n; i++) {
+        rw_json_begin_object(j);
+        item(j, g, i);
+        rw_json_end_object(j);
+    }
+    rw_json_end_array(j);
+}
+
 static void print_json(const rw_linegeo *g, const char *file)
 {
     rw_json j;
@@ -130,47 +172,9 @@ static void print_json(const rw_linegeo *g, const char *file)
     rw_json_kv_number(&j, "spline_dof", g->edf);
     rw_json_kv_number(&j, "projection_scale_error", g->projection_error);
     rw_json_kv_number(&j, "gauge_mean_mm", g->gauge_mean * 1e3);
-    rw_json_key(&j, "sections");
-    rw_json_begin_array(&j);
-    for (size_t i = 0; i < g->nsections; i++) {
-        const rw_line_section *q = &g->sections[i];
-        const rw_linegeo_fit *f = &g->fit[i];
-        rw_json_begin_object(&j);
-        rw_json_kv_string(&j, "type", type_name(q));
-        rw_json_kv_number(&j, "start_m", f->start);
-        rw_json_kv_number(&j, "length_m", q->length);
-        if (q->type == RW_LINE_CURVE) {
-            rw_json_kv_number(&j, "radius_m", q->radius);
-            rw_json_kv_string(&j, "direction", q->direction == RW_LINE_LEFT ? "left" : "right");
-            rw_json_kv_number(&j, "cant_mm", q->cant * 1e3);
-        }
-        rw_json_kv_number(&j, "curvature_begin_1pm", f->k_beg);
-        rw_json_kv_number(&j, "curvature_end_1pm", f->k_end);
-        rw_json_kv_number(&j, "rms_1pm", f->rms);
-        rw_json_kv_number(&j, "max_1pm", f->max);
-        rw_json_kv_int(&j, "samples", (long long)f->nsamples);
-        rw_json_end_object(&j);
-    }
-    rw_json_end_array(&j);
-    rw_json_key(&j, "stations");
-    rw_json_begin_array(&j);
-    for (size_t i = 0; i < g->nstations; i++) {
-        rw_json_begin_object(&j);
-        rw_json_kv_string(&j, "name", g->stations[i].name);
-        rw_json_kv_number(&j, "position_m", g->stations[i].position);
-        rw_json_end_object(&j);
-    }
-    rw_json_end_array(&j);
-    rw_json_key(&j, "speed_limits");
-    rw_json_begin_array(&j);
-    for (size_t i = 0; i < g->nlimits; i++) {
-        rw_json_begin_object(&j);
-        rw_json_kv_number(&j, "from_m", g->limits[i].from);
-        rw_json_kv_number(&j, "to_m", g->limits[i].to);
-        rw_json_kv_number(&j, "speed_kmh", g->limits[i].speed * 3.6);
-        rw_json_end_object(&j);
-    }
-    rw_json_end_array(&j);
+    json_list(&j, "sections", g, g->nsections, section_json);
+    json_list(&j, "stations", g, g->nstations, station_json);
+    json_list(&j, "speed_limits", g, g->nlimits, limit_json);
     rw_json_end_object(&j);
     rw_json_finish(&j);
 }
@@ -237,15 +241,12 @@ static int write_samples(const rw_linegeo *g, const char *path)
 static int run(int argc, char **argv)
 {
     lopts o;
-    int help = 0;
-    RW_CHECK(parse_opts(&o, argc, argv, &help));
-    if (help) {
-        usage(stdout);
-        return 0;
-    }
+    int rc = parse_opts(&o, argc, argv);
+    if (rc)
+        return rc < 0 ? rc : 0;
     rw_linegeo *g = NULL;
     RW_CHECK(rw_linegeo_read(&g, o.file, &o.geo));
-    int rc = o.samples ? write_samples(g, o.samples) : 0;
+    rc = o.samples ? write_samples(g, o.samples) : 0;
     if (rc == 0) {
         if (o.json)
             print_json(g, o.file);

@@ -19,7 +19,7 @@
 #include "railwear/profile.h"
 #include "railwear/refdims.h"
 
-enum { O_JSON = 1, O_KIND, O_INNER_FACE, O_Z_DOWN, O_MIRROR_Y, O_FORMAT, O_GENERATE, O_GENERATE_ALL, O_HELP };
+enum { O_JSON = 1, O_KIND, O_INNER_FACE, O_Z_DOWN, O_MIRROR_Y, O_FORMAT, O_GENERATE, O_GENERATE_ALL };
 
 static const rw_cli_option options[] = {
     {"json", 0, 0, O_JSON, NULL, "print the reference dimensions as JSON"},
@@ -32,29 +32,33 @@ static const rw_cli_option options[] = {
     {"format", 0, 1, O_FORMAT, "F", "text, simpack or miniprof instead of the extension and content"},
     {"generate", 0, 1, O_GENERATE, "NAME OUT", "write one generated profile (mm text) to OUT"},
     {"generate-all", 0, 1, O_GENERATE_ALL, "DIR", "write every generated profile to DIR/<name>.txt"},
-    {"help", 'h', 0, O_HELP, NULL, "this text"},
 };
 
-static void usage(FILE *fp)
+/* "  generators: s1002 ...", the help's last line (generators_init). */
+static char generators[512];
+
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "usage: railwear profile FILE [--json] [--kind wheel|rail] [--inner-face MM] [--z-down]\n"
+    "                        [--mirror-y] [--format text|simpack|miniprof]\n"
+    "       railwear profile --generate NAME OUT\n"
+    "       railwear profile --generate-all DIR\n"
+    "\n"
+    "  FILE: plain \"y z\" text in mm (blank, ',' or ';' separated, header lines and\n"
+    "  '#' or '!' comments, \"reference point = Y Z\"), SIMPACK .prw/.prr, or MiniProf\n"
+    "  .whl/.ban (docs/fielddata.md).\n"
+    "  Prints the reference dimensions in mm: Sh, Sd, qR (EN 15313, tape circle\n"
+    "  70 mm from the inner face) and Hb, Lbe, Qr (tram, point C 44 mm from the\n"
+    "  internal face); n/a (null in JSON) where a definition does not apply.\n"
+    "\n",
+    options, generators);
+
+static void generators_init(void)
 {
-    fprintf(fp,
-            "usage: railwear profile FILE [--json] [--kind wheel|rail] [--inner-face MM] [--z-down]\n"
-            "                        [--mirror-y] [--format text|simpack|miniprof]\n"
-            "       railwear profile --generate NAME OUT\n"
-            "       railwear profile --generate-all DIR\n"
-            "\n"
-            "  FILE: plain \"y z\" text in mm (blank, ',' or ';' separated, header lines and\n"
-            "  '#' or '!' comments, \"reference point = Y Z\"), SIMPACK .prw/.prr, or MiniProf\n"
-            "  .whl/.ban (docs/fielddata.md).\n"
-            "  Prints the reference dimensions in mm: Sh, Sd, qR (EN 15313, tape circle\n"
-            "  70 mm from the inner face) and Hb, Lbe, Qr (tram, point C 44 mm from the\n"
-            "  internal face); n/a (null in JSON) where a definition does not apply.\n"
-            "\n");
-    rw_cli_print_options(fp, options, RW_CLI_NOPTS(options));
-    fprintf(fp, "  generators:");
-    for (size_t i = 0; i < rw_profgen_count(); i++)
-        fprintf(fp, " %s", rw_profgen_name(i));
-    fprintf(fp, "\n");
+    size_t n = (size_t)snprintf(generators, sizeof generators, "  generators:");
+    for (size_t i = 0; i < rw_profgen_count() && n < sizeof generators; i++)
+        n += (size_t)snprintf(generators + n, sizeof generators - n, " %s", rw_profgen_name(i));
+    if (n < sizeof generators)
+        snprintf(generators + n, sizeof generators - n, "\n");
 }
 
 static int fail(int rc)
@@ -123,9 +127,7 @@ enum { GO_ON = -1 }; /* parse_args: every argument taken */
 static int take_option(profile_args *a, int id, const char *v, const rw_cli_parser *cl)
 {
     switch (id) {
-    case O_HELP:
-        usage(stdout);
-        return 0;
+    case RW_CLI_HELP: return 0;
     case O_JSON: a->json = 1; break;
     case O_Z_DOWN: a->ro.flip_z = 1; break;
     case O_MIRROR_Y: a->ro.mirror_y = 1; break;
@@ -171,7 +173,7 @@ static int take_option(profile_args *a, int id, const char *v, const rw_cli_pars
         break;
     default:
         fprintf(stderr, "railwear profile: unknown or incomplete option '%s'\n", cl->text);
-        usage(stderr);
+        rw_cli_print_help(stderr, &help);
         return 1;
     }
     return GO_ON;
@@ -181,7 +183,7 @@ static int take_option(profile_args *a, int id, const char *v, const rw_cli_pars
 static int parse_args(profile_args *a, int argc, char **argv)
 {
     rw_cli_parser cl;
-    rw_cli_begin(&cl, options, RW_CLI_NOPTS(options), argc, argv);
+    rw_cli_begin(&cl, &help, argc, argv);
     for (int id; (id = rw_cli_next_strict(&cl)) != RW_CLI_END;) {
         const char *v = cl.value;
         if (id == O_GENERATE && v && !(a->gen_out = rw_cli_take(&cl)))
@@ -192,7 +194,7 @@ static int parse_args(profile_args *a, int argc, char **argv)
     }
     int modes = (a->file != NULL) + (a->gen != NULL) + (a->gen_all != NULL);
     if (modes != 1) {
-        usage(stderr);
+        rw_cli_print_help(stderr, &help);
         return 1;
     }
     return GO_ON;
@@ -298,6 +300,7 @@ int rw_cmd_profile(int argc, char **argv)
 {
     profile_args a = {.ro = RW_PROFILE_READ_OPTS_INIT, .kind = RW_PROFILE_AUTO, .inner = NAN};
     rw_error_init_gsl();
+    generators_init();
     int rc = parse_args(&a, argc, argv);
     if (rc != GO_ON)
         return rc;

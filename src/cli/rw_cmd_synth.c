@@ -40,23 +40,18 @@ static const rw_cli_option options[] = {
     {"set", 0, 1, RW_CLI_CASE_SET, "KEY=VALUE", "configuration override (repeatable)"},
     {"cache", 0, 1, RW_CLI_CASE_CACHE, "DIR", "keep the model run in DIR by configuration hash (reused)"},
     {"quiet", 'q', 0, RW_CLI_CASE_QUIET, NULL, "no progress messages"},
-    {"help", 'h', 0, RW_CLI_CASE_HELP, NULL, "this text"},
 };
 
-static void usage(FILE *fp)
-{
-    fprintf(fp,
-            "usage: railwear synth CONFIG --effect NAME=VALUE --noise SIGMA --seed N --out FILE [options]\n"
-            "\n"
-            "  Runs the case with one effect of the catalogue switched on (railwear diagnose\n"
-            "  --list-effects) and writes the quantities of the reported wheel at the given\n"
-            "  mileages plus Gaussian noise (GSL mt19937, reproducible for a seed), in the\n"
-            "  measured-file format of railwear diagnose.\n"
-            "\n"
-            "options:\n");
-    rw_cli_print_options(fp, options, RW_CLI_NOPTS(options));
-}
-
+static const rw_cli_help help = RW_CLI_HELP_OF(
+    "usage: railwear synth CONFIG --effect NAME=VALUE --noise SIGMA --seed N --out FILE [options]\n"
+    "\n"
+    "  Runs the case with one effect of the catalogue switched on (railwear diagnose\n"
+    "  --list-effects) and writes the quantities of the reported wheel at the given\n"
+    "  mileages plus Gaussian noise (GSL mt19937, reproducible for a seed), in the\n"
+    "  measured-file format of railwear diagnose.\n"
+    "\n"
+    "options:\n",
+    options, NULL);
 
 /* What the command line asks for. */
 typedef struct synth_args {
@@ -176,7 +171,7 @@ static int take_effects(synth_args *a)
 /* The arguments into a: RW_CLI_RUN, or the exit status. */
 static int parse_args(synth_args *a, int argc, char **argv)
 {
-    int rc = rw_cli_case_parse(&a->c, options, RW_CLI_NOPTS(options), argc, argv, take_arg, a);
+    int rc = rw_cli_case_parse(&a->c, &help, argc, argv, take_arg, a);
     if (rc != RW_CLI_RUN)
         return rc;
     if (!a->o.out_path)
@@ -195,7 +190,7 @@ static int parse_args(synth_args *a, int argc, char **argv)
 
 int rw_cmd_synth(int argc, char **argv)
 {
-    static synth_args a = {.c = {.cmd = CMD, .usage = usage}, .o = {.seed = 1}};
+    static synth_args a = {.c = {.cmd = CMD}, .o = {.seed = 1}};
     int rc = parse_args(&a, argc, argv);
     if (rc != RW_CLI_RUN)
         return rc;
