@@ -111,9 +111,7 @@ static rw_cfg_key file_keys[K_COUNT] = {
     KEY(K_B0, "slip-dependent friction: decay rate, s/m"),
 };
 
-static const rw_cfg_schema file_schema = {
-    .name = "contact", .size = sizeof(contact_file), .keys = file_keys, .nkeys = K_COUNT,
-};
+static const rw_cfg_schema file_schema = RW_CFG_SCHEMA("contact", contact_file, file_keys, NULL);
 
 typedef struct contact_opts {
     double v[K_COUNT]; /* numeric values, NAN = not given */
