@@ -564,13 +564,13 @@ static void test_nonlinear_wheelset(void **state)
     dopt.sample_distance = 0.25;
     dopt.k_rail = 0;
     rw_crit_options o = RW_CRIT_OPTIONS_INIT;
-    o.dyn = &dopt;
-    o.geometry_fn = rw_dyn_cone_lookup;
-    o.geometry_ctx = &cone;
+    o.run.dyn = &dopt;
+    o.run.geometry_fn = rw_dyn_cone_lookup;
+    o.run.geometry_ctx = &cone;
     o.v_lo = 40;
     o.v_hi = 90;
     o.tol = 1;
-    o.length = 300;
+    o.run.length = 300;
     o.y0 = 0.5e-3;
     rw_crit_result cr;
     int rc = rw_crit_speed(&cr, v, NULL, &o);

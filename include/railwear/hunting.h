@@ -41,27 +41,34 @@
 #include "railwear/vehicle.h"
 #include "railwear/wrgeom.h"
 
+/* The straight-track runs of a critical-speed search (continuation or bisection). */
+typedef struct rw_decay_run_options {
+    double length;       /* m of straight track per run (1500) */
+    double mu;           /* friction on tread and flange (0.4) */
+    int body;            /* body watched; -1 = the leading wheel pair (-1) */
+    const rw_dyn_options *dyn; /* NULL: RW_DYN_OPTIONS_INIT with sample_distance 0.25 m */
+    rw_dyn_geometry_fn geometry_fn; /* for every wheel pair when tables is NULL (NULL) */
+    void *geometry_ctx;
+} rw_decay_run_options;
+
+#define RW_DECAY_RUN_OPTIONS_INIT { 1500.0, 0.4, -1, NULL, NULL, NULL }
+
 typedef struct rw_hunting_options {
     double v_start;      /* m/s, first speed, on the large cycle (150) */
     double v_min;        /* m/s, lowest speed tried (20) */
     double v_step;       /* m/s, speed decrement of the continuation (5) */
     double tol;          /* m/s, bisection width (0.5) */
-    double length;       /* m of straight track per run (1500) */
     double y0;           /* m, initial offset of every wheelset at v_start (6e-3) */
     double a_min;        /* m, a cycle has A >= a_min (0.1e-3): a floor well below the fold's amplitude */
     double window;       /* fraction of the run over which A is measured (0.2) */
     double hold;         /* alive also needs A_last >= hold A_before (0.8) */
     double shrink;       /* where the cycle dies, retry from the last cycle's state times shrink
                             (0: no retry) to reach a smaller cycle's branch (0.7) */
-    double mu;           /* friction of the straight track (0.4) */
-    int body;            /* body watched; -1 = the leading wheel pair (-1) */
-    const rw_dyn_options *dyn; /* NULL: RW_DYN_OPTIONS_INIT with sample_distance 0.25 m */
-    rw_dyn_geometry_fn geometry_fn; /* for every wheel pair when tables is NULL (NULL) */
-    void *geometry_ctx;
+    rw_decay_run_options run;
 } rw_hunting_options;
 
 #define RW_HUNTING_OPTIONS_INIT \
-    { 150.0, 20.0, 5.0, 0.5, 1500.0, 6e-3, 0.1e-3, 0.2, 0.8, 0.7, 0.4, -1, NULL, NULL, NULL }
+    { 150.0, 20.0, 5.0, 0.5, 6e-3, 0.1e-3, 0.2, 0.8, 0.7, RW_DECAY_RUN_OPTIONS_INIT }
 
 /* One run of the continuation. */
 typedef struct rw_hunting_point {
@@ -111,15 +118,14 @@ typedef struct rw_decay_trace {
 /* The outcome of rw_decay_trace_run. */
 enum { RW_DECAY_RAN = 0, RW_DECAY_DIED = 1, RW_DECAY_LOST = 2 };
 
-/* Start a trace (zero-filled first) on the line and dynamics of a critical-speed
- * run: straight constant-speed track of `length` m at V, 1435 mm gauge, 1:40,
- * friction mu on tread and flange; dynamics options dyn (NULL: RW_DYN_OPTIONS_INIT
- * with sample_distance 0.25 m) over the whole line; geometry from the tables, or fn
- * for every wheel pair when tables is NULL.  Set the initial state on tr->d and the
- * trace's fields, then call rw_decay_trace_run; rw_decay_trace_free in any case. */
+/* Start a trace (zero-filled first) of run->body on the line and dynamics of a
+ * critical-speed run: straight constant-speed track of run->length m at V, 1435 mm
+ * gauge, 1:40, friction run->mu on tread and flange; dynamics options run->dyn over
+ * the whole line; geometry from the tables, or run->geometry_fn for every wheel pair
+ * when tables is NULL.  Set the initial state on tr->d and the trace's thresholds,
+ * then call rw_decay_trace_run; rw_decay_trace_free in any case. */
 int rw_decay_trace_start(rw_decay_trace *tr, const rw_vehicle *v, const rw_wrgeom_table *const *tables,
-                         double V, double length, double mu, const rw_dyn_options *dyn, rw_dyn_geometry_fn fn,
-                         void *ctx);
+                         double V, const rw_decay_run_options *run);
 
 /* Run the trace's dynamics to the end of its line or until the motion dies out;
  * *outcome is RW_DECAY_RAN, RW_DECAY_DIED, or RW_DECAY_LOST when contact was lost

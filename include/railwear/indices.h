@@ -167,22 +167,17 @@ int rw_lin_from_geometry(rw_lin_model *m, const rw_wrgeom *g, double wheel_load,
 typedef struct rw_crit_options {
     double v_lo, v_hi;      /* m/s, bracket of the bisection (20, 150) */
     double tol;             /* m/s, width at which the bisection stops (0.5) */
-    double length;          /* m of straight track per run (1500) */
     double y0;              /* initial lateral offset of every wheelset, m (3e-3) */
     double ydot0;           /* initial lateral velocity of every wheelset, m/s (0) */
-    double mu;              /* friction on tread and flange (0.4) */
     double decay_ratio;     /* stable when A_last / A_first < decay_ratio (0.5) */
     double y_negligible;    /* or when A_last < y_negligible, m (0.05e-3) */
     int ncycles;            /* cycles averaged at the start and at the end (2) */
-    int body;               /* body watched; -1 = the leading wheel pair (-1) */
-    const rw_dyn_options *dyn; /* NULL: RW_DYN_OPTIONS_INIT with sample_distance 0.25 m */
-    rw_dyn_geometry_fn geometry_fn; /* used for every wheel pair when tables is NULL (NULL) */
-    void *geometry_ctx;
     double v_step;          /* m/s, upward scan from v_lo before the bisection (10; 0: none) */
+    rw_decay_run_options run;
 } rw_crit_options;
 
 #define RW_CRIT_OPTIONS_INIT \
-    { 20.0, 150.0, 0.5, 1500.0, 3e-3, 0.0, 0.4, 0.5, 0.05e-3, 2, -1, NULL, NULL, NULL, 10.0 }
+    { 20.0, 150.0, 0.5, 3e-3, 0.0, 0.5, 0.05e-3, 2, 10.0, RW_DECAY_RUN_OPTIONS_INIT }
 
 /* Decay criterion (the 001 §5.1 test "the lateral oscillation decays and
  * becomes negligible"): A = half the difference of successive extrema of the

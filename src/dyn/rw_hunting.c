@@ -46,24 +46,24 @@ static int straight_line(rw_line **out, double V, double length, double mu)
 }
 
 int rw_decay_trace_start(rw_decay_trace *tr, const rw_vehicle *v, const rw_wrgeom_table *const *tables,
-                         double V, double length, double mu, const rw_dyn_options *dyn, rw_dyn_geometry_fn fn,
-                         void *ctx)
+                         double V, const rw_decay_run_options *run)
 {
     rw_dyn_options dopt = RW_DYN_OPTIONS_INIT;
     memset(tr, 0, sizeof *tr);
-    if (dyn)
-        dopt = *dyn;
+    if (run->dyn)
+        dopt = *run->dyn;
     else
         dopt.sample_distance = 0.25;
     dopt.s_start = 0.0;
     dopt.s_end = 0.0;
-    if (!tables && !fn)
+    if (!tables && !run->geometry_fn)
         return RW_ERROR(RW_EINPUT, "critical speed: no geometry tables and no geometry function");
-    RW_CHECK(straight_line(&tr->line, V, length, mu));
+    tr->body = run->body >= 0 ? run->body : v->pairs[0].body;
+    RW_CHECK(straight_line(&tr->line, V, run->length, run->mu));
     RW_CHECK(rw_dynamics_new(&tr->d, v, tr->line, tables, &dopt));
     if (!tables)
         for (size_t p = 0; p < v->npairs; ++p)
-            RW_CHECK(rw_dynamics_set_geometry_fn(tr->d, p, fn, ctx));
+            RW_CHECK(rw_dynamics_set_geometry_fn(tr->d, p, run->geometry_fn, run->geometry_ctx));
     return 0;
 }
 
@@ -137,14 +137,13 @@ int rw_hunting_run_at(rw_hunting_point *out, double *state, const rw_vehicle *v,
     memset(out, 0, sizeof *out);
     options(&opt, opt_in);
     out->V = V;
-    if (!(V > 0) || !(opt.length > 0) || !(opt.window > 0 && opt.window <= 0.5) || !(opt.a_min > 0))
-        return RW_ERROR(RW_EINPUT, "hunting: V %g m/s, length %g m, window %g (0, 0.5], a_min %g m", V, opt.length,
+    if (!(V > 0) || !(opt.run.length > 0) || !(opt.window > 0 && opt.window <= 0.5) || !(opt.a_min > 0))
+        return RW_ERROR(RW_EINPUT, "hunting: V %g m/s, length %g m, window %g (0, 0.5], a_min %g m", V, opt.run.length,
                         opt.window, opt.a_min);
-    RW_TRY(rw_decay_trace_start(&tr, v, tables, V, opt.length, opt.mu, opt.dyn, opt.geometry_fn, opt.geometry_ctx));
+    RW_TRY(rw_decay_trace_start(&tr, v, tables, V, &opt.run));
     for (size_t b = 0; b < v->p.nbodies; ++b)
         RW_TRY(rw_dynamics_set_initial(tr.d, b, state[4 * b], state[4 * b + 1], state[4 * b + 2], state[4 * b + 3]));
-    tr.body = opt.body >= 0 ? opt.body : v->pairs[0].body;
-    tr.n_expected = (size_t)(opt.length / (opt.dyn ? opt.dyn->sample_distance : 0.25));
+    tr.n_expected = (size_t)(opt.run.length / (opt.run.dyn ? opt.run.dyn->sample_distance : 0.25));
     tr.y_now = tr.y_window = 0.25 * opt.a_min;
     tr.measure = rw_hunting_amplitude;
     RW_TRY(rw_decay_trace_run(&tr, &outcome));

@@ -640,12 +640,11 @@ int rw_crit_run_at(rw_crit_run *out, const rw_vehicle *v, const rw_wrgeom_table 
     memset(out, 0, sizeof *out);
     crit_opts(&opt, opt_in);
     out->V = V;
-    if (!(V > 0) || !(opt.length > 0))
-        return RW_ERROR(RW_EINPUT, "critical speed: V %g m/s, length %g m", V, opt.length);
-    RW_TRY(rw_decay_trace_start(&tr, v, tables, V, opt.length, opt.mu, opt.dyn, opt.geometry_fn, opt.geometry_ctx));
+    if (!(V > 0) || !(opt.run.length > 0))
+        return RW_ERROR(RW_EINPUT, "critical speed: V %g m/s, length %g m", V, opt.run.length);
+    RW_TRY(rw_decay_trace_start(&tr, v, tables, V, &opt.run));
     for (size_t p = 0; p < v->npairs; ++p)
         RW_TRY(rw_dynamics_set_initial(tr.d, (size_t)v->pairs[p].body, opt.y0, 0.0, opt.ydot0, 0.0));
-    tr.body = opt.body >= 0 ? opt.body : v->pairs[0].body;
     /* stopped once displacement and velocity have died out */
     tr.y_now = 0.2 * opt.y_negligible;
     tr.y_window = 0.5 * opt.y_negligible;
@@ -834,20 +833,18 @@ int rw_indices_options_from_config(rw_indices_options *out, const rw_indices_con
     out->crit.v_hi = cfg->v_hi;
     out->crit.v_step = cfg->v_step;
     out->crit.tol = cfg->tol;
-    out->crit.length = cfg->length;
     out->crit.y0 = cfg->y0;
     out->crit.decay_ratio = cfg->decay_ratio;
-    out->crit.mu = cfg->mu;
     out->method = cfg->method;
     out->hunt.v_start = cfg->cont_start > 0 ? cfg->cont_start : cfg->v_hi;
     out->hunt.v_min = cfg->v_lo;
     out->hunt.v_step = cfg->cont_step;
     out->hunt.tol = cfg->tol;
-    out->hunt.length = cfg->length;
     out->hunt.y0 = cfg->cont_y0;
     out->hunt.a_min = cfg->cont_amin;
     out->hunt.shrink = cfg->cont_shrink;
-    out->hunt.mu = cfg->mu;
+    out->crit.run.length = out->hunt.run.length = cfg->length;
+    out->crit.run.mu = out->hunt.run.mu = cfg->mu;
     return 0;
 }
 
@@ -887,9 +884,7 @@ int rw_step_indices_compute(rw_step_indices *s, const rw_vehicle *v, const rw_wr
         rw_hunting_result *hr = malloc(sizeof *hr);
         if (!hr)
             return RW_ERROR(RW_ENOMEM, "indices: continuation result");
-        h.dyn = opt.crit.dyn;
-        h.geometry_fn = opt.crit.geometry_fn;
-        h.geometry_ctx = opt.crit.geometry_ctx;
+        h.run = opt.crit.run;
         int rc = rw_hunting_continuation(hr, v, tables, &h);
         if (rc == 0) {
             s->v_crit = hr->V;

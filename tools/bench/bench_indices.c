@@ -124,10 +124,10 @@ int main(int argc, char **argv)
     if (getenv("RW_CRIT_CREEP"))
         dopt.creep_law = rw_cfg_enum_index(rw_dyn_creep_law_names, getenv("RW_CRIT_CREEP"));
     dopt.sample_distance = 0.25;
-    o.dyn = &dopt;
+    o.run.dyn = &dopt;
     o.v_lo = argc > 5 ? atof(argv[4]) : 40;
     o.v_hi = argc > 5 ? atof(argv[5]) : 160;
-    o.length = argc > 6 ? atof(argv[6]) : 1500;
+    o.run.length = argc > 6 ? atof(argv[6]) : 1500;
     o.y0 = env_num("RW_CRIT_Y0", 3) * 1e-3;
     o.tol = env_num("RW_CRIT_TOL", 1);
     if (getenv("RW_CRIT_AT")) {
@@ -145,10 +145,10 @@ int main(int argc, char **argv)
             rc = RW_ERROR(RW_ENOMEM, "out of memory");
             goto cleanup;
         }
-        ho.dyn = &dopt;
+        ho.run.dyn = &dopt;
         ho.v_start = o.v_hi;
         ho.v_min = o.v_lo;
-        ho.length = o.length;
+        ho.run.length = o.run.length;
         ho.tol = o.tol;
         ho.y0 = env_num("RW_CRIT_Y0", 6) * 1e-3;
         ho.v_step = env_num("RW_CRIT_STEP", 5);
@@ -161,7 +161,7 @@ int main(int argc, char **argv)
                        hr->points[k].alive ? "cycle" : "no cycle", hr->points[k].failed ? " (run failed)" : "");
             printf("continuation critical speed (%s, start %.1f m/s, y0 %.1f mm, step %.2f m/s, %.0f m per run): "
                    "%.2f m/s (%.0f km/h); no cycle at %.2f; %d runs, %.1f s\n",
-                   rw_dyn_creep_law_names[dopt.creep_law], ho.v_start, ho.y0 * 1e3, ho.v_step, ho.length, hr->V,
+                   rw_dyn_creep_law_names[dopt.creep_law], ho.v_start, ho.y0 * 1e3, ho.v_step, ho.run.length, hr->V,
                    hr->V * 3.6, hr->v_dead, hr->runs, hr->wall_time);
         }
         free(hr);
@@ -170,7 +170,7 @@ int main(int argc, char **argv)
     RW_TRY(rw_crit_speed(&cr, v, tables, &o));
     printf("nonlinear critical speed (%s, y0 %.1f mm, %.0f m per run): %.2f m/s (%.0f km/h); "
            "stable %.2f, unstable %.2f; %d runs, %.1f s\n",
-           rw_dyn_creep_law_names[dopt.creep_law], o.y0 * 1e3, o.length, cr.V, cr.V * 3.6, cr.v_stable,
+           rw_dyn_creep_law_names[dopt.creep_law], o.y0 * 1e3, o.run.length, cr.V, cr.V * 3.6, cr.v_stable,
            cr.v_unstable, cr.runs, cr.wall_time);
 cleanup:
     if (rc < 0)
