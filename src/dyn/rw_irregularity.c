@@ -306,6 +306,21 @@ static const block *get_block(rw_irregularity *irr, long b)
     return &irr->slot[best];
 }
 
+/* The measured record of p->measured, read and band-passed as p says. */
+static int open_measured(rw_irregularity *irr, const rw_irregularity_params *p)
+{
+    if (!p->measured)
+        return RW_ERROR(RW_EINPUT, "irregularity: type measured needs a file");
+    rw_irrmeas_opts o = RW_IRRMEAS_OPTS_INIT;
+    o.band = p->band;
+    o.tolerance = p->sampling_tolerance;
+    o.outside = p->outside;
+    o.chainage_start = p->chainage_start;
+    o.base = p->cross_level_base;
+    o.rail_spacing = 2.0 * p->half_gauge;
+    return rw_irrmeas_load(&irr->meas, p->measured, &o);
+}
+
 int rw_irregularity_new(rw_irregularity **out, const rw_irregularity_params *p)
 {
     int rc = 0;
@@ -327,21 +342,9 @@ int rw_irregularity_new(rw_irregularity **out, const rw_irregularity_params *p)
     case RW_IRR_PSD:
         RW_TRY(setup_psd(irr));
         break;
-    case RW_IRR_MEASURED: {
-        if (!p->measured) {
-            rc = RW_ERROR(RW_EINPUT, "irregularity: type measured needs a file");
-            goto cleanup;
-        }
-        rw_irrmeas_opts o = RW_IRRMEAS_OPTS_INIT;
-        o.band = p->band;
-        o.tolerance = p->sampling_tolerance;
-        o.outside = p->outside;
-        o.chainage_start = p->chainage_start;
-        o.base = p->cross_level_base;
-        o.rail_spacing = 2.0 * p->half_gauge;
-        RW_TRY(rw_irrmeas_load(&irr->meas, p->measured, &o));
+    case RW_IRR_MEASURED:
+        RW_TRY(open_measured(irr, p));
         break;
-    }
     default:
         rc = RW_ERROR(RW_EINPUT, "irregularity: unknown type %d", p->type);
         goto cleanup;

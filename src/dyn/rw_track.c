@@ -222,8 +222,8 @@ int rw_track_model_from_name(const char *name, int *out)
 typedef struct {
     rw_track_lumped_params p;
     size_t nslot;
-    double *u, *v, *a; /* [slot][dir][2] */
-    double *su, *sv, *sa; /* saved state for trial steps */
+    double *u, *v, *a; /* [slot][dir][2], one block, followed by */
+    double *su;        /* the saved u, v, a of a trial step */
     double dt;         /* of the inverse below */
     double inv[3][2][2];
 } lumped;
@@ -339,6 +339,32 @@ struct rw_track {
     int *rails;
 };
 
+/* The lumped model's state for ncontacts contacts, its parameters checked first. */
+static int lumped_new(lumped **out, const rw_track_lumped_params *q, size_t ncontacts)
+{
+    if (!(q->rail_mass > 0 && q->ballast_mass > 0 && q->rail_roll_inertia > 0 && q->ballast_roll_inertia > 0))
+        return RW_ERROR(RW_EINPUT, "track: lumped masses and inertias must be positive");
+    for (int d = 0; d < 3; d++)
+        if (!(q->k_rail[d] > 0 && q->k_ballast[d] > 0 && q->c_rail[d] >= 0 && q->c_ballast[d] >= 0))
+            return RW_ERROR(RW_EINPUT, "track: lumped stiffness must be positive, damping non-negative");
+    lumped *lm = calloc(1, sizeof *lm);
+    if (!lm)
+        return RW_ERROR(RW_ENOMEM, "track: out of memory");
+    size_t n = 6 * (ncontacts ? ncontacts : 1);
+    lm->p = *q;
+    lm->nslot = ncontacts;
+    lm->u = calloc(6 * n, sizeof(double)); /* u, v, a, and su of 3 n */
+    if (!lm->u) {
+        free(lm);
+        return RW_ERROR(RW_ENOMEM, "track: out of memory");
+    }
+    lm->v = lm->u + n;
+    lm->a = lm->v + n;
+    lm->su = lm->a + n;
+    *out = lm;
+    return 0;
+}
+
 int rw_track_new(rw_track **out, const rw_track_params *p, size_t ncontacts, double x_start)
 {
     int rc = 0;
@@ -357,36 +383,9 @@ int rw_track_new(rw_track **out, const rw_track_params *p, size_t ncontacts, dou
     switch (p->model) {
     case RW_TRACK_RIGID:
         break;
-    case RW_TRACK_LUMPED: {
-        const rw_track_lumped_params *q = &p->lumped;
-        if (!(q->rail_mass > 0 && q->ballast_mass > 0 && q->rail_roll_inertia > 0 && q->ballast_roll_inertia > 0)) {
-            rc = RW_ERROR(RW_EINPUT, "track: lumped masses and inertias must be positive");
-            goto cleanup;
-        }
-        for (int d = 0; d < 3; d++)
-            if (!(q->k_rail[d] > 0 && q->k_ballast[d] > 0 && q->c_rail[d] >= 0 && q->c_ballast[d] >= 0)) {
-                rc = RW_ERROR(RW_EINPUT, "track: lumped stiffness must be positive, damping non-negative");
-                goto cleanup;
-            }
-        t->lm = calloc(1, sizeof *t->lm);
-        if (!t->lm) {
-            rc = RW_ERROR(RW_ENOMEM, "track: out of memory");
-            goto cleanup;
-        }
-        t->lm->p = *q;
-        t->lm->nslot = ncontacts;
-        t->lm->u = calloc(6 * (ncontacts ? ncontacts : 1), sizeof(double));
-        t->lm->v = calloc(6 * (ncontacts ? ncontacts : 1), sizeof(double));
-        t->lm->a = calloc(6 * (ncontacts ? ncontacts : 1), sizeof(double));
-        t->lm->su = calloc(6 * (ncontacts ? ncontacts : 1), sizeof(double));
-        t->lm->sv = calloc(6 * (ncontacts ? ncontacts : 1), sizeof(double));
-        t->lm->sa = calloc(6 * (ncontacts ? ncontacts : 1), sizeof(double));
-        if (!t->lm->u || !t->lm->v || !t->lm->a || !t->lm->su || !t->lm->sv || !t->lm->sa) {
-            rc = RW_ERROR(RW_ENOMEM, "track: out of memory");
-            goto cleanup;
-        }
+    case RW_TRACK_LUMPED:
+        RW_TRY(lumped_new(&t->lm, &p->lumped, ncontacts));
         break;
-    }
     case RW_TRACK_FE_BALLASTED:
     case RW_TRACK_FE_SLAB:
         RW_TRY(rw_track_fe_new(&t->fe, p, x_start - p->window.margin));
@@ -408,11 +407,6 @@ void rw_track_free(rw_track *t)
         return;
     if (t->lm) {
         free(t->lm->u);
-        free(t->lm->v);
-        free(t->lm->a);
-        free(t->lm->su);
-        free(t->lm->sv);
-        free(t->lm->sa);
         free(t->lm);
     }
     rw_track_fe_free(t->fe);
@@ -482,15 +476,11 @@ int rw_track_trial(rw_track *t, rw_track_rail_state *out, double dt, size_t n, c
     }
     if (t->lm) {
         size_t bytes = 6 * t->lm->nslot * sizeof(double);
-        memcpy(t->lm->su, t->lm->u, bytes);
-        memcpy(t->lm->sv, t->lm->v, bytes);
-        memcpy(t->lm->sa, t->lm->a, bytes);
+        memcpy(t->lm->su, t->lm->u, 3 * bytes); /* u, v, a lie one after the other */
         int rc = lumped_step(t->lm, dt, n, loads);
         if (rc == 0)
             rc = report(t, out, n, loads);
-        memcpy(t->lm->u, t->lm->su, bytes);
-        memcpy(t->lm->v, t->lm->sv, bytes);
-        memcpy(t->lm->a, t->lm->sa, bytes);
+        memcpy(t->lm->u, t->lm->su, 3 * bytes);
         return rc;
     }
     return report(t, out, n, loads);
