@@ -8,7 +8,7 @@ step of that quantity over the scan (the local trend); the table gives, per effe
 quantity, the largest step over the median step.
 
 Usage: tools/response_scan.py CONFIG [--points N] [--mileages LIST] [--factor F]
-                              [--effects a,b] [--railwear PATH] [--cache DIR]
+                              [--effects a,b] [--railwear PATH] [--cache DIR] [--set KEY=VALUE ...]
 """
 import argparse
 import csv
@@ -36,10 +36,11 @@ def catalogue(rw):
     return [e for e in effects if e in ranges and ranges[e][1] > ranges[e][0] + 1e-12], ranges
 
 
-def synth(rw, cfg, effect, value, km, cache, work):
+def synth(rw, cfg, effect, value, km, cache, work, sets):
     path = os.path.join(work, "%s_%g.csv" % (effect, value))
+    extra = [w for s in sets for w in ("--set", s)]
     r = subprocess.run([rw, "synth", cfg, "--effect", "%s=%.6g" % (effect, value), "--noise", "0", "--mileages",
-                        km, "--cache", cache, "--out", path, "-q"], capture_output=True, text=True)
+                        km, "--cache", cache, "--out", path, "-q"] + extra, capture_output=True, text=True)
     if r.returncode != 0:
         return None, r.stderr.strip().splitlines()[-1] if r.stderr.strip() else "failed"
     rows = [row for row in csv.reader(line for line in open(path) if not line.startswith("#"))]
@@ -56,6 +57,7 @@ def main():
     ap.add_argument("--effects", default="")
     ap.add_argument("--railwear", default=os.environ.get("RW_RAILWEAR", "./railwear"))
     ap.add_argument("--cache", default="")
+    ap.add_argument("--set", action="append", default=[], help="configuration override of every run")
     a = ap.parse_args()
     effects, ranges = catalogue(a.railwear)
     if a.effects:
@@ -70,7 +72,7 @@ def main():
         pts = [lo + (hi - lo) * i / (a.points - 1) for i in range(a.points)]
         series, fails = [], []
         for p in pts:
-            s, err = synth(a.railwear, a.config, e, p, a.mileages, cache, work)
+            s, err = synth(a.railwear, a.config, e, p, a.mileages, cache, work, a.set)
             if s is None:
                 fails.append("%g (%s)" % (p, err[:80]))
             series.append(s)

@@ -32,10 +32,11 @@ typedef struct rw_case_body {
     rw_material material;
 } rw_case_body;
 
-/* Which wheel wear the step depth D_step^w is measured on (002 eq. 28):
- * the deepest of all wheels, or the mean distribution over all wheels
- * (002 eq. 26: the wear averaged over the wheelsets). */
-typedef enum { RW_STEP_DEEPEST_WHEEL = 0, RW_STEP_WHEEL_MEAN = 1 } rw_step_scaling;
+/* What sets the length of a wheel step: the step depth D_step^w (002 eq. 28)
+ * measured on the deepest of all wheels or on the mean distribution over all
+ * wheels (002 eq. 26: the wear averaged over the wheelsets), or a fixed mileage
+ * (001 updates the profiles every 10 044 km). */
+typedef enum { RW_STEP_DEEPEST_WHEEL = 0, RW_STEP_WHEEL_MEAN = 1, RW_STEP_FIXED_MILEAGE = 2 } rw_step_scaling;
 
 /* How the vehicle runs the line: one way, or out and back (trams and metros
  * shuttle between termini: every wheel leads half the time, trails half the
@@ -47,6 +48,7 @@ typedef struct rw_case_campaign {
     int wheel_steps;          /* wheel discrete steps per rail step (the cap when until_mileage > 0) */
     double until_mileage;     /* km: > 0 ends each rail step's wheel steps once its mileage reaches it */
     double wheel_step_depth;  /* D_step^w, m (YAML mm) */
+    double wheel_step_km;     /* km of a wheel step with step_scaling fixed_mileage */
     int rail_steps;           /* rail discrete steps */
     double rail_step_depth;   /* D_step^r, m (YAML mm) */
     int update_rail;          /* 0: keep the rail profiles new (wheel evolution only) */

@@ -882,9 +882,10 @@ static size_t deepest_bin(const double *v, size_t n)
 }
 
 /* Remove the accumulated wear from the wheels, scaled so that the deepest smoothed
- * wheel wear is depth_target (002 eq. 28); cracks and the virtual rail wear follow
- * the same mileage. */
-static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target)
+ * wheel wear is depth_target (002 eq. 28), or to km_target of running with
+ * step_scaling fixed_mileage; cracks and the virtual rail wear follow the same
+ * mileage. */
+static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target, double km_target)
 {
     const rw_case *c = cp->c;
     size_t n = cp->wgrid.n;
@@ -906,7 +907,10 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
     for (int w = 0; w < cp->nwheels; w++)
         raws[w] = rw_wearacc_wheel_depth(cp->acc[w], w);
     double scale = 0;
-    if (c->campaign.step_scaling == RW_STEP_WHEEL_MEAN) {
+    rc = 0;
+    if (c->campaign.step_scaling == RW_STEP_FIXED_MILEAGE) {
+        scale = km_target * 1000.0 / L; /* km = L scale / 1000 below */
+    } else if (c->campaign.step_scaling == RW_STEP_WHEEL_MEAN) {
         double *mean = cp->work + 2 * n;
         for (size_t i = 0; i < n; i++) {
             double sum = 0;
@@ -987,6 +991,7 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
      * it wears instead of staying the new profile's for the whole step */
     int nsub = c->campaign.wear_substeps > 1 ? c->campaign.wear_substeps : 1;
     double part = c->campaign.wheel_step_depth / nsub;
+    double part_km = c->campaign.wheel_step_km / nsub;
     rec->km_step = 0;
     rec->nsub = 0;
     for (int j = 0; j < nsub; j++) {
@@ -998,7 +1003,7 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
             pass.max_shift = 3.0 * part * j;
         }
         RW_CHECK(accumulate(cp, rec, ambient, &pass));
-        RW_CHECK(remove_wear(cp, rec, part));
+        RW_CHECK(remove_wear(cp, rec, part, part_km));
     }
     return 0;
 }

@@ -28,9 +28,13 @@ int rw_campaign_report_write(rw_campaign *cp, const rw_campaign_results *res)
         fprintf(o, "Two-way running (campaign.operation shuttle): every wheel step runs the line out and back, "
                    "the vehicle turned on the return trip; wheels are named by their places on the way out, "
                    "and the mileage counts both ways.\n\n");
-    fprintf(o, "D_step of a wheel step is measured on %s.\n\n",
-            c->campaign.step_scaling == RW_STEP_WHEEL_MEAN ? "the wear averaged over all wheels (002 eq. 26)"
-                                                             : "the deepest wear of the most worn wheel");
+    if (c->campaign.step_scaling == RW_STEP_FIXED_MILEAGE)
+        fprintf(o, "Every wheel step is %.6g km long (campaign.step_scaling fixed_mileage), whatever it wears.\n\n",
+                c->campaign.wheel_step_km);
+    else
+        fprintf(o, "D_step of a wheel step is measured on %s.\n\n",
+                c->campaign.step_scaling == RW_STEP_WHEEL_MEAN ? "the wear averaged over all wheels (002 eq. 26)"
+                                                                 : "the deepest wear of the most worn wheel");
     fprintf(o, "## Wheel %s\n\n", c->campaign.report_wheel);
     fprintf(o, "| rail step | wheel step | mileage km | Sh | Sd | qR | Hb | Lbe | Qr | max wear mm | wear zone | "
                "max crack mm | crack zone |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");

@@ -37,7 +37,7 @@ static int body_validate(void *obj, const char *where)
 
 static const rw_cfg_schema body_schema = RW_CFG_SCHEMA("body", rw_case_body, body_keys, body_validate);
 
-static const char *const step_scaling_names[] = {"deepest_wheel", "wheel_mean", NULL};
+static const char *const step_scaling_names[] = {"deepest_wheel", "wheel_mean", "fixed_mileage", NULL};
 static const char *const operation_names[] = {"one_way", "shuttle", NULL};
 
 static const rw_cfg_key campaign_keys[] = {
@@ -75,8 +75,13 @@ static const rw_cfg_key campaign_keys[] = {
              "flange contact re-balanced laterally); 1: one update per run (docs/dynamics.md)"},
     {.name = "step_scaling", .type = RW_CFG_ENUM, .enum_names = step_scaling_names, .def = "deepest_wheel",
      .offset = offsetof(rw_case_campaign, step_scaling),
-     .help = "D_step^w measured on: deepest_wheel (the most-worn wheel reaches it) | wheel_mean (the wear "
-             "averaged over all wheels reaches it, 002 eq. 26; every wheel keeps its own wear)"},
+     .help = "what ends a wheel step: deepest_wheel (D_step^w on the most-worn wheel) | wheel_mean (D_step^w "
+             "on the wear averaged over all wheels, 002 eq. 26; every wheel keeps its own wear) | fixed_mileage "
+             "(wheel_step_km of running, whatever it wears, as 001 updates every 10 044 km: the step ends do not "
+             "move with the inputs)"},
+    {.name = "wheel_step_km", .type = RW_CFG_DOUBLE, .unit = "km", .min = 0, .max = 1e7, .def = "0",
+     .offset = offsetof(rw_case_campaign, wheel_step_km),
+     .help = "with step_scaling fixed_mileage: the mileage of every wheel step (> 0)"},
     {.name = "operation", .type = RW_CFG_ENUM, .enum_names = operation_names, .def = "one_way",
      .offset = offsetof(rw_case_campaign, operation),
      .help = "one_way | shuttle: every wheel step runs the line out and back, the vehicle turned on the return "
@@ -90,6 +95,9 @@ static const rw_cfg_key campaign_keys[] = {
 static int campaign_validate(void *obj, const char *where)
 {
     const rw_case_campaign *c = obj;
+    if (c->step_scaling == RW_STEP_FIXED_MILEAGE && !(c->wheel_step_km > 0))
+        return RW_ERROR(RW_EINPUT, "%s: step_scaling fixed_mileage needs wheel_step_km > 0 "
+                        "(the mileage of every wheel step, km)", where);
     return rw_dyn_check_sub_sample(c->sub_sample_distance, where);
 }
 
@@ -222,9 +230,14 @@ void rw_case_print_summary(FILE *out, const rw_case *c)
             c->wheel.material.name ? c->wheel.material.name : "?");
     fprintf(out, "  rail:     %s, material %s\n", c->rail.profile ? c->rail.profile : c->rail.generate,
             c->rail.material.name ? c->rail.material.name : "?");
-    fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %.3g mm, sample every %.2f m\n",
-            c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
-            c->campaign.wheel_step_depth * 1e3, c->campaign.sample_distance);
+    if (c->campaign.step_scaling == RW_STEP_FIXED_MILEAGE)
+        fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %.6g km, sample every %.2f m\n",
+                c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
+                c->campaign.wheel_step_km, c->campaign.sample_distance);
+    else
+        fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %.3g mm, sample every %.2f m\n",
+                c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
+                c->campaign.wheel_step_depth * 1e3, c->campaign.sample_distance);
     if (c->campaign.wear_substeps > 1)
         fprintf(out, "            each wheel step removed in %d parts of %.3f mm (kinematic replay between them)\n",
                 c->campaign.wear_substeps, c->campaign.wheel_step_depth * 1e3 / c->campaign.wear_substeps);

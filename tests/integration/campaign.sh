@@ -4,7 +4,8 @@
 # sub-step removes D_step / 8 at its deepest point (and a step without sub-steps D_step),
 # the reference dimensions move the right way, an
 # interrupted run resumed with --resume reproduces the uninterrupted one, and a measured
-# irregularity record's alignment reaches the wheelsets.
+# irregularity record's alignment reaches the wheelsets; fixed-mileage steps end where
+# they are told and remove wear in proportion to their mileage.
 # shellcheck source=../support/integration_common.sh
 . "$(dirname "$0")/../support/integration_common.sh"
 short=(--quiet --set dynamics.run_length=600 --set campaign.rail_steps=1 --set campaign.wheel_steps=2
@@ -145,6 +146,31 @@ on, off, none = band("irr_true"), band("irr_false"), band("irr_none")
 print(f"tread contact band sd: alignment on {on:.3f} mm, vertical only {off:.3f} mm, smooth {none:.3f} mm")
 assert on > off + 0.1, (on, off)
 assert abs(off - none) < 0.05, (off, none)
+PY
+# campaign.step_scaling fixed_mileage: the steps end at fixed mileages whatever they wear,
+# and the wear removed in a step is the run's wear per km times the step's km (a step of
+# 60 km removes exactly twice the depth of one of 30 km, bin by bin, on every wheel)
+fixed=(--quiet --set campaign.step_scaling=fixed_mileage)
+for k in 30 60; do
+    "$rw" "${fixed[@]}" --set campaign.wheel_step_km=$k --set campaign.wheel_steps=1 --out "$tmp/fixed$k" \
+        config/ci/diagnose_base.yaml >"$tmp/fixed$k.log" 2>&1 || { fail "fixed_mileage $k km"; cat "$tmp/fixed$k.log"; }
+done
+"$rw" "${fixed[@]}" --set campaign.wheel_step_km=30 --set campaign.wheel_steps=3 --out "$tmp/fixed3" \
+    config/ci/diagnose_base.yaml >"$tmp/fixed3.log" 2>&1 || { fail "fixed_mileage 3 steps"; cat "$tmp/fixed3.log"; }
+python3 - "$tmp" <<'PY' || fails=$((fails + 1))
+import csv, json, sys
+t = sys.argv[1]
+km = [s["mileage_km"] for s in json.load(open(t + "/fixed3/summary.json"))["steps"]]
+assert km == [30, 60, 90], km
+def wear(run):
+    return list(csv.DictReader(l for l in open(f"{t}/{run}/steps/r01_w01/wear.csv") if not l.startswith("#")))
+a, b = wear("fixed30"), wear("fixed60")
+cols = [c for c in a[0] if c.startswith("wear_")]
+assert len(cols) == 12, cols
+worst = max(abs(float(y[c]) - 2 * float(x[c])) for c in cols for x, y in zip(a, b))
+deep = max(float(x[c]) for c in cols for x in a)
+print(f"fixed_mileage: steps at {km} km; 60 km against twice 30 km: worst {worst:.2e} mm of {deep:.3f} mm")
+assert deep > 0.05 and worst < 1e-5, (deep, worst)
 PY
 [ $fails -eq 0 ] && echo "campaign: all checks passed"
 exit $fails
