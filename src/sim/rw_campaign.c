@@ -1124,8 +1124,9 @@ static int wheel_steps_end(rw_campaign *cp)
     if (capped) {
         cp->until_reached = 0;
         rw_log_warn("rail step %d ended by its cap of %d wheel steps (campaign.wheel_steps) at %.0f km, short of "
-                    "campaign.until_mileage %.0f km: raise wheel_steps or wheel_step_depth to run further",
-                    cp->rail_step + 1, cc->wheel_steps, cp->mileage_km, cc->until_mileage);
+                    "campaign.until_mileage %.0f km: raise wheel_steps or %s to run further",
+                    cp->rail_step + 1, cc->wheel_steps, cp->mileage_km, cc->until_mileage,
+                    cc->step_scaling == RW_STEP_FIXED_MILEAGE ? "wheel_step_km" : "wheel_step_depth");
     }
     return capped;
 }
