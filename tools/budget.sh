@@ -14,11 +14,12 @@
 #   all         the case file as it stands
 #   all_sigma3  the case with 3 mm profile smoothing instead of 1 mm (the sensitivity of
 #               the step to the concentration of the Hertz patch on one flank point)
-# and, for the tram, where its wear comes from (inputs, not fixes; the case file with):
-#   all_r50     every curve of the line below 50 m laid at 50 m
-#   all_r100    every curve below 100 m at 100 m
-#   all_nolead  no contact lead
-#   all_r100_nolead  both
+# and, for the tram and the metro, where their wear comes from (inputs, not fixes; the
+# case file with):
+#   all_rN      every curve of the line below N m laid at N m (tram 50 and 100 m, metro
+#               300 and 600 m)
+#   all_nolead  no contact lead (tram)
+#   all_rN_nolead    both, N the larger floor (tram)
 #   all_straight     every curve at 5000 m (the stops' traction and braking remain)
 # A case given alone replaces its own section of budget.md and keeps the others.
 # The mileage to D_step scales as 1 / wear rate: factor = km(variant) / km(base).
@@ -78,30 +79,38 @@ for c in "${cases[@]}"; do
     run "${c}__mean" "$cfg" "${old[@]}" "${res[@]}" --set campaign.step_scaling=wheel_mean
     run "${c}__all" "$cfg"
     run "${c}__all_sigma3" "$cfg" --set update.sigma=3
-    if [ "$c" = florence_tram ]; then
-        mapfile -t r50 < <(floor_curves "$cfg" 50 | tr ' ' '\n')
-        mapfile -t r100 < <(floor_curves "$cfg" 100 | tr ' ' '\n')
+    floors=()
+    [ "$c" = florence_tram ] && floors=(50 100)
+    [ "$c" = metro_temperature ] && floors=(300 600)
+    if [ ${#floors[@]} -gt 0 ]; then
+        for f in "${floors[@]}"; do
+            mapfile -t rf < <(floor_curves "$cfg" "$f" | tr ' ' '\n')
+            run "${c}__all_r$f" "$cfg" "${rf[@]}"
+        done
+        if [ "$c" = florence_tram ]; then
+            run "${c}__all_nolead" "$cfg" --set dynamics.contact_lead=false
+            run "${c}__all_r${f}_nolead" "$cfg" "${rf[@]}" --set dynamics.contact_lead=false
+        fi
         mapfile -t r5000 < <(floor_curves "$cfg" 5000 | tr ' ' '\n')
-        run "${c}__all_r50" "$cfg" "${r50[@]}"
-        run "${c}__all_r100" "$cfg" "${r100[@]}"
-        run "${c}__all_nolead" "$cfg" --set dynamics.contact_lead=false
-        run "${c}__all_r100_nolead" "$cfg" "${r100[@]}" --set dynamics.contact_lead=false
         run "${c}__all_straight" "$cfg" "${r5000[@]}"
     fi
 done
 python3 - "$root" "${cases[@]}" <<'PY'
-import json, os, sys
+import json, os, re, sys
 root, cases = sys.argv[1], sys.argv[2:]
 what = {"resistance": "train running resistance over the train's motored axles",
         "lead": "contact lead in the lateral creepage",
         "cut": "Hertz pressure cut at the hardness (HZ-P)", "shuttle": "two-way running",
         "mean": "D_step on the mean over the wheels (002 eq. 26)", "all": "all of them (the case file)",
         "all_sigma3": "all, profile smoothing 3 mm instead of 1 mm"}
-inputs = {"all_r50": "every curve below 50 m laid at 50 m",
-          "all_r100": "every curve below 100 m at 100 m",
-          "all_nolead": "without the contact lead",
-          "all_r100_nolead": "curves below 100 m at 100 m, without the contact lead",
-          "all_straight": "every curve at 5000 m (the stops' traction and braking remain)"}
+def input_label(v):
+    m = re.fullmatch(r"all_r(\d+)(_nolead)?", v)
+    if m:
+        f = m.group(1)
+        return (f"curves below {f} m at {f} m, without the contact lead" if m.group(2)
+                else f"every curve below {f} m laid at {f} m")
+    return {"all_nolead": "without the contact lead",
+            "all_straight": "every curve at 5000 m (the stops' traction and braking remain)"}.get(v)
 path = "docs/validation/budget.md"
 kept = {}
 if os.path.exists(path):
@@ -129,15 +138,19 @@ for c in cases:
         k = km(v)
         if k is not None:
             sec.append(f"| {what[v]} | {k:.1f} | {k / base:.2f} |")
-    if km("all_r50") is not None:
+    variants = sorted((v for v in (os.path.basename(p).split("__", 1)[1] for p in
+                       (os.path.join(root, d) for d in os.listdir(root) if d.startswith(c + "__")))
+                       if input_label(v)), key=lambda v: (v == "all_straight", "nolead" in v,
+                                                          int(re.sub(r"\D", "", v) or 0)))
+    if variants and km("all"):
         allk = km("all")
         sec += ["", "Where the wear of the case file comes from (inputs, not fixes): the first wheel step "
                 "of the case file with its line's curves or its creepage changed; factor = km / km of the "
                 "case file.", "", "| the case file with | first wheel step km | factor |", "|---|---|---|"]
-        for v in inputs:
+        for v in variants:
             k = km(v)
             if k is not None:
-                sec.append(f"| {inputs[v]} | {k:.1f} | {k / allk:.2f} |")
+                sec.append(f"| {input_label(v)} | {k:.1f} | {k / allk:.2f} |")
     done[c] = "\n".join(sec)
 order = list(kept) + [c for c in done if c not in kept]
 for c in order:
