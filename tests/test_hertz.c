@@ -141,6 +141,32 @@ static void test_table_vs_root_find(void **state)
     print_message("hertz: table vs root find, max rel. dev. %.2e (ratios 1 .. 3e6)\n", worst);
 }
 
+/* One shape, many loads: the semi-axes grow as N^(1/3) at a fixed ratio, the spring
+ * constant of the unit load carries every other load (N = K delta^1.5), and the shape
+ * agrees with the exact root find, on the tabulated range and beyond it (ratio 3e6). */
+static void test_shape_many_loads(void **state)
+{
+    (void)state;
+    const double ratios[] = {1.0, 2.7, 40.0, 3e6};
+    for (size_t i = 0; i < sizeof ratios / sizeof ratios[0]; i++) {
+        rw_hertz_shape sh;
+        rw_hertz unit, h, he;
+        assert_int_equal(rw_hertz_shape_of(&sh, 1.0, ratios[i], EST), 0);
+        rw_hertz_solve_shape(&unit, 1.0, &sh);
+        for (double N = 1e2; N < 1e6; N *= 7.3) {
+            rw_hertz_solve_shape(&h, N, &sh);
+            assert_int_equal(rw_hertz_solve_exact(&he, N, 1.0, ratios[i], EST), 0);
+            assert_close(N, unit.K * pow(h.delta, 1.5), 1e-10, 0.0);
+            assert_close(h.a, unit.a * cbrt(N), 1e-12, 0.0);
+            assert_close(h.b / h.a, unit.b / unit.a, 1e-12, 0.0);
+            assert_close(h.a, he.a, 1e-7, 0.0);
+            assert_close(h.b, he.b, 1e-7, 0.0);
+        }
+    }
+    rw_hertz_shape bad;
+    assert_int_equal(rw_hertz_shape_of(&bad, 0.0, 1.0, EST), RW_EINPUT);
+}
+
 static void test_spring(void **state)
 {
     (void)state;
@@ -258,6 +284,7 @@ int main(void)
         cmocka_unit_test(test_table_vs_root_find), cmocka_unit_test(test_spring),
         cmocka_unit_test(test_elastic),           cmocka_unit_test(test_curvatures),
         cmocka_unit_test(test_bad_input),         cmocka_unit_test(test_pressure_cut),
+        cmocka_unit_test(test_shape_many_loads),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -56,6 +56,18 @@ typedef struct rw_hertz {
 int rw_hertz_solve(rw_hertz *out, double N, double A, double B, double Estar);
 int rw_hertz_solve_exact(rw_hertz *out, double N, double A, double B, double Estar);
 
+/* The shape of a Hertz contact: what depends on the curvature sums and E* only
+ * (k = minor / major axis, K(e), E(e)), so that one contact solved for several loads
+ * finds it once.  rw_hertz_solve(out, N, A, B, Estar) is rw_hertz_shape_of then
+ * rw_hertz_solve_shape, to the last bit. */
+typedef struct rw_hertz_shape {
+    double A, B, Estar;
+    double k, K, E;
+} rw_hertz_shape;
+
+int rw_hertz_shape_of(rw_hertz_shape *s, double A, double B, double Estar);
+void rw_hertz_solve_shape(rw_hertz *out, double N, const rw_hertz_shape *s);
+
 /* Peak pressure of the Hertz ellipse with semi-axes a, b carrying N: p0 = 3 N / (2 pi a b)
  * (003 eq. 1, 001 eq. 12, [Hertz]). */
 double rw_hertz_peak_pressure(double N, double a, double b);

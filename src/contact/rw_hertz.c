@@ -175,28 +175,52 @@ static void finish(rw_hertz *out, double N, double A, double B, double Estar,
     }
 }
 
+/* k, K(e), E(e) from the exact inversion of the axis ratio (solve_t). */
+static int shape_exact(rw_hertz_shape *s)
+{
+    double u = log(fmax(s->A, s->B) / fmin(s->A, s->B)), t = 0.0, r;
+    RW_CHECK(solve_t(u, &t));
+    s->k = exp(-t);
+    return ratio_of_k(s->k, &r, &s->K, &s->E);
+}
+
 int rw_hertz_solve_exact(rw_hertz *out, double N, double A, double B, double Estar)
 {
     RW_CHECK(check_args(N, A, B, Estar));
-    double u = log(fmax(A, B) / fmin(A, B)), t = 0.0, r, K, E;
-    RW_CHECK(solve_t(u, &t));
-    double k = exp(-t);
-    RW_CHECK(ratio_of_k(k, &r, &K, &E));
-    finish(out, N, A, B, Estar, k, K, E);
+    rw_hertz_shape s = {.A = A, .B = B, .Estar = Estar};
+    RW_CHECK(shape_exact(&s));
+    rw_hertz_solve_shape(out, N, &s);
     return 0;
+}
+
+int rw_hertz_shape_of(rw_hertz_shape *s, double A, double B, double Estar)
+{
+    RW_CHECK(check_args(1.0, A, B, Estar));
+    pthread_once(&hz_once, hz_build);
+    s->A = A;
+    s->B = B;
+    s->Estar = Estar;
+    double u = log(fmax(A, B) / fmin(A, B));
+    if (!hz_ok || u > hz_umax)
+        return shape_exact(s);
+    double t = gsl_spline_eval(hz_t, u, NULL);
+    s->K = exp(gsl_spline_eval(hz_lK, u, NULL));
+    s->E = exp(gsl_spline_eval(hz_lE, u, NULL));
+    s->k = exp(-t);
+    return 0;
+}
+
+void rw_hertz_solve_shape(rw_hertz *out, double N, const rw_hertz_shape *s)
+{
+    finish(out, N, s->A, s->B, s->Estar, s->k, s->K, s->E);
 }
 
 int rw_hertz_solve(rw_hertz *out, double N, double A, double B, double Estar)
 {
     RW_CHECK(check_args(N, A, B, Estar));
-    pthread_once(&hz_once, hz_build);
-    double u = log(fmax(A, B) / fmin(A, B));
-    if (!hz_ok || u > hz_umax)
-        return rw_hertz_solve_exact(out, N, A, B, Estar);
-    double t = gsl_spline_eval(hz_t, u, NULL);
-    double K = exp(gsl_spline_eval(hz_lK, u, NULL));
-    double E = exp(gsl_spline_eval(hz_lE, u, NULL));
-    finish(out, N, A, B, Estar, exp(-t), K, E);
+    rw_hertz_shape s;
+    RW_CHECK(rw_hertz_shape_of(&s, A, B, Estar));
+    rw_hertz_solve_shape(out, N, &s);
     return 0;
 }
 

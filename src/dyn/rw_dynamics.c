@@ -878,6 +878,7 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
 {
     int n = gs->n < MAXP ? gs->n : MAXP;
     double K[MAXP], cd[MAXP], A[MAXP], B[MAXP];
+    rw_hertz_shape sh[MAXP];
     w->n = n;
     w->Q = Q;
     for (int i = 0; i < n; i++) {
@@ -890,7 +891,7 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
         A[i] = cd[i] / (2 * R);
         B[i] = 0.5 * (p->g->curv_wheel + p->g->curv_rail);
         if (B[i] < 0.5) B[i] = 0.5;          /* near-conformal: keep Hertz solvable (radius <= 1 m) */
-        RW_CHECK(rw_hertz_stiffness(&K[i], A[i], B[i], d->el.Estar));
+        RW_CHECK(rw_hertz_shape_of(&sh[i], A[i], B[i], d->el.Estar));
         p->N = 0;
     }
     double sep0 = INFINITY;
@@ -902,6 +903,11 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
         for (int i = 1; i < n; i++) w->p[i].N = 0;
     } else {
         /* common vertical approach z: sum K ((z - g) cos)^1.5 cos = Q (convex, increasing) */
+        for (int i = 0; i < n; i++) {
+            rw_hertz unit; /* the spring constant K of N = K delta^1.5, from a unit load */
+            rw_hertz_solve_shape(&unit, 1.0, &sh[i]);
+            K[i] = unit.K;
+        }
         int im = 0;
         for (int i = 0; i < n; i++)
             if (gs->p[i].separation <= sep0) { im = i; break; }
@@ -930,7 +936,9 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
         cpoint *p = &w->p[i];
         if (p->N > 0) {
             rw_hertz h;
-            RW_CHECK(rw_hertz_solve(&h, p->N, A[i], B[i], d->el.Estar));
+            if (!isfinite(p->N))
+                return RW_ERROR(RW_EINPUT, "Hertz: normal force N = %g must be >= 0", p->N);
+            rw_hertz_solve_shape(&h, p->N, &sh[i]);
             p->a = h.a;
             p->b = h.b;
             p->pen = h.delta;
