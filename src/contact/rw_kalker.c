@@ -55,8 +55,33 @@ static double nu_interp(const double c[3], double nu)
     return 1.0 / (l0 / c[0] + l1 / c[1] + l2 / c[2]);
 }
 
+/* The table interpolated to one nu, and the asymptotes at g = 0.1, kept per thread for
+ * the last nu asked for (a run asks for one): the same values nu_interp and asymptote
+ * give, computed once. */
+typedef struct nu_table {
+    double nu;
+    double row[NROW][4];
+    double a01[2][4]; /* asymptote(0.1) on the b/a (0) and a/b (1) branches */
+} nu_table;
+
+static void asymptote(double C[4], double g, int slender_a, double nu);
+
+static const nu_table *table_for(double nu)
+{
+    static _Thread_local nu_table t = {.nu = -1.0};
+    if (t.nu != nu) {
+        for (int r = 0; r < NROW; r++)
+            for (int k = 0; k < 4; k++)
+                t.row[r][k] = nu_interp(kalker_tab[r][k], nu);
+        asymptote(t.a01[0], 0.1, 0, nu);
+        asymptote(t.a01[1], 0.1, 1, nu);
+        t.nu = nu;
+    }
+    return &t;
+}
+
 /* Table value of coefficient k at g in [0.1, 1] on branch `slender_a` (a/b <= 1). */
-static double table_value(int k, double g, int slender_a, double nu)
+static double table_value(const nu_table *tab, int k, double g, int slender_a)
 {
     double t = (g - 0.1) / 0.1;
     int i0 = (int)floor(t);
@@ -68,8 +93,8 @@ static double table_value(int k, double g, int slender_a, double nu)
     /* branch rows: a/b branch rows g -> row g*10-1; b/a branch g -> row 19 - g*10 */
     int r0 = slender_a ? i0 : NROW - 1 - i0;
     int r1 = slender_a ? i0 + 1 : NROW - 2 - i0;
-    double v0 = nu_interp(kalker_tab[r0][k], nu);
-    double v1 = nu_interp(kalker_tab[r1][k], nu);
+    double v0 = tab->row[r0][k];
+    double v1 = tab->row[r1][k];
     return v0 + w * (v1 - v0);
 }
 
@@ -101,19 +126,20 @@ int rw_kalker_coefficients(rw_kalker_cij *out, double a_over_b, double nu)
     int slender_a = a_over_b <= 1.0;
     double g = slender_a ? a_over_b : 1.0 / a_over_b;
     double C[4];
+    const nu_table *tab = table_for(nu);
     if (g >= 0.1) {
         for (int k = 0; k < 4; k++)
-            C[k] = table_value(k, g, slender_a, nu);
+            C[k] = table_value(tab, k, g, slender_a);
     } else {
         /* asymptote times a factor going from table/asymptote at g = 0.1 to 1 at g = 0 */
-        double A[4], A1[4];
+        double A[4];
+        const double *A1 = tab->a01[slender_a];
         asymptote(A, g, slender_a, nu);
-        asymptote(A1, 0.1, slender_a, nu);
         double w = g / 0.1;
         for (int k = 0; k < 4; k++) {
-            double t1 = table_value(k, 0.1, slender_a, nu);
+            double t1 = table_value(tab, k, 0.1, slender_a);
             if (isnan(A[k])) { /* C33, b/a -> 0: straight line through g = 0.2 and 0.1 */
-                double t2 = table_value(k, 0.2, slender_a, nu);
+                double t2 = table_value(tab, k, 0.2, slender_a);
                 C[k] = t1 + (g - 0.1) / 0.1 * (t2 - t1);
             } else {
                 C[k] = A[k] * (1.0 + (t1 / A1[k] - 1.0) * w);
