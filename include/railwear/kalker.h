@@ -36,4 +36,14 @@ void rw_kalker_forces(double *out_Fx, double *out_Fy, double *out_Mz,
                       const rw_kalker_cij *C, double a, double b, double G,
                       double xi, double eta, double phi);
 
+/* The same split for a search over xi alone (a wheel's spin): Fx = kx xi, and Fy, Mz,
+ * which do not depend on xi; rw_kalker_forces gives the same numbers to the last bit. */
+typedef struct rw_kalker_linear {
+    double kx;     /* -G a b C11, N */
+    double Fy, Mz; /* N, N m */
+} rw_kalker_linear;
+
+void rw_kalker_linear_of(rw_kalker_linear *out, const rw_kalker_cij *C, double a, double b, double G,
+                         double eta, double phi);
+
 #endif

@@ -153,14 +153,24 @@ int rw_kalker_coefficients(rw_kalker_cij *out, double a_over_b, double nu)
     return 0;
 }
 
-void rw_kalker_forces(double *out_Fx, double *out_Fy, double *out_Mz,
-                      const rw_kalker_cij *C, double a, double b, double G,
-                      double xi, double eta, double phi)
+void rw_kalker_linear_of(rw_kalker_linear *out, const rw_kalker_cij *C, double a, double b, double G,
+                         double eta, double phi)
 {
     double ab = a * b, c = sqrt(ab);
     double c3 = ab * c, c4 = ab * ab;
     /* PHYSICS §5 (standard form; 002 eq. 4 is garbled) */
-    *out_Fx = -G * ab * C->C11 * xi;
-    *out_Fy = -G * ab * C->C22 * eta - G * c3 * C->C23 * phi;
-    *out_Mz = G * c3 * C->C23 * eta - G * c4 * C->C33 * phi;
+    out->kx = -G * ab * C->C11;
+    out->Fy = -G * ab * C->C22 * eta - G * c3 * C->C23 * phi;
+    out->Mz = G * c3 * C->C23 * eta - G * c4 * C->C33 * phi;
+}
+
+void rw_kalker_forces(double *out_Fx, double *out_Fy, double *out_Mz,
+                      const rw_kalker_cij *C, double a, double b, double G,
+                      double xi, double eta, double phi)
+{
+    rw_kalker_linear l;
+    rw_kalker_linear_of(&l, C, a, b, G, eta, phi);
+    *out_Fx = l.kx * xi;
+    *out_Fy = l.Fy;
+    *out_Mz = l.Mz;
 }

@@ -73,6 +73,7 @@ typedef struct cpoint {
     double lead;                     /* longitudinal position ahead of the wheel centre, m */
     double Fx, Fy, Mz;
     rw_kalker_cij C;
+    rw_kalker_linear lin;            /* the linear forces' parts without xi, per spin solve */
     double f11;
     double dFx;                      /* d Fx / d xi at the last evaluation (linear, she) */
 } cpoint;
@@ -749,7 +750,9 @@ static int point_creep(const rw_dynamics *d, cpoint *p, double xi, double V)
         p->Mz = o.Mz;
         return 0;
     }
-    rw_kalker_forces(&p->Fx, &p->Fy, &p->Mz, &p->C, p->a, p->b, d->el.G, xi, p->eta, p->phi);
+    p->Fx = p->lin.kx * xi; /* rw_kalker_forces split: lin set by solve_spin */
+    p->Fy = p->lin.Fy;
+    p->Mz = p->lin.Mz;
     p->dFx = -p->f11;
     if (d->law == LAW_SHE) {
         /* 002 eq. 5 (same as rw_creep_she, with the coefficients kept per point);
@@ -808,6 +811,9 @@ static int spin_f(void *arg, double eps, double *g)
 static int solve_spin(const rw_dynamics *d, cpoint **pts, int n, double target, double V)
 {
     double sf = 0, sfx = 0, muN = 0;
+    for (int i = 0; i < n; i++)
+        if (pts[i]->N > 0 && d->law != LAW_TABLE)
+            rw_kalker_linear_of(&pts[i]->lin, &pts[i]->C, pts[i]->a, pts[i]->b, d->el.G, pts[i]->eta, pts[i]->phi);
     for (int i = 0; i < n; i++) {
         sf += pts[i]->f11 * pts[i]->c_eps;
         sfx += pts[i]->f11 * pts[i]->xi0;
