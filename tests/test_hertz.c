@@ -152,9 +152,10 @@ static void test_shape_many_loads(void **state)
         rw_hertz_shape sh;
         rw_hertz unit, h, he;
         assert_int_equal(rw_hertz_shape_of(&sh, 1.0, ratios[i], EST), 0);
-        rw_hertz_solve_shape(&unit, 1.0, &sh);
+        assert_int_equal(rw_hertz_solve_shape(&unit, 1.0, &sh), 0);
+        assert_true(rw_hertz_shape_stiffness(&sh) == unit.K);
         for (double N = 1e2; N < 1e6; N *= 7.3) {
-            rw_hertz_solve_shape(&h, N, &sh);
+            assert_int_equal(rw_hertz_solve_shape(&h, N, &sh), 0);
             assert_int_equal(rw_hertz_solve_exact(&he, N, 1.0, ratios[i], EST), 0);
             assert_close(N, unit.K * pow(h.delta, 1.5), 1e-10, 0.0);
             assert_close(h.a, unit.a * cbrt(N), 1e-12, 0.0);
@@ -163,8 +164,11 @@ static void test_shape_many_loads(void **state)
             assert_close(h.b, he.b, 1e-7, 0.0);
         }
     }
-    rw_hertz_shape bad;
+    rw_hertz_shape bad, sh0;
+    assert_int_equal(rw_hertz_shape_of(&sh0, 1.0, 2.0, EST), 0);
     assert_int_equal(rw_hertz_shape_of(&bad, 0.0, 1.0, EST), RW_EINPUT);
+    rw_hertz hb;
+    assert_int_equal(rw_hertz_solve_shape(&hb, NAN, &sh0), RW_EINPUT);
 }
 
 static void test_spring(void **state)

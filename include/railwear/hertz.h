@@ -66,7 +66,8 @@ typedef struct rw_hertz_shape {
 } rw_hertz_shape;
 
 int rw_hertz_shape_of(rw_hertz_shape *s, double A, double B, double Estar);
-void rw_hertz_solve_shape(rw_hertz *out, double N, const rw_hertz_shape *s);
+int rw_hertz_solve_shape(rw_hertz *out, double N, const rw_hertz_shape *s); /* RW_EINPUT: bad N */
+double rw_hertz_shape_stiffness(const rw_hertz_shape *s); /* K of N = K delta^1.5 */
 
 /* Peak pressure of the Hertz ellipse with semi-axes a, b carrying N: p0 = 3 N / (2 pi a b)
  * (003 eq. 1, 001 eq. 12, [Hertz]). */

@@ -130,10 +130,16 @@ static int solve_t(double u, double *t_out)
     return rc < 0 ? rc : 0;
 }
 
-static int check_args(double N, double A, double B, double Estar)
+static int check_load(double N)
 {
     if (!(N >= 0.0) || !isfinite(N))
         return RW_ERROR(RW_EINPUT, "Hertz: normal force N = %g must be >= 0", N);
+    return 0;
+}
+
+static int check_args(double N, double A, double B, double Estar)
+{
+    RW_CHECK(check_load(N));
     if (!(A > 0.0) || !(B > 0.0) || !isfinite(A) || !isfinite(B))
         return RW_ERROR(RW_EINPUT, "Hertz: curvature sums A = %g, B = %g 1/m must be > 0", A, B);
     if (!(Estar > 0.0) || !isfinite(Estar))
@@ -189,13 +195,12 @@ int rw_hertz_solve_exact(rw_hertz *out, double N, double A, double B, double Est
     RW_CHECK(check_args(N, A, B, Estar));
     rw_hertz_shape s = {.A = A, .B = B, .Estar = Estar};
     RW_CHECK(shape_exact(&s));
-    rw_hertz_solve_shape(out, N, &s);
-    return 0;
+    return rw_hertz_solve_shape(out, N, &s);
 }
 
 int rw_hertz_shape_of(rw_hertz_shape *s, double A, double B, double Estar)
 {
-    RW_CHECK(check_args(1.0, A, B, Estar));
+    RW_CHECK(check_args(0.0, A, B, Estar));
     pthread_once(&hz_once, hz_build);
     s->A = A;
     s->B = B;
@@ -210,18 +215,26 @@ int rw_hertz_shape_of(rw_hertz_shape *s, double A, double B, double Estar)
     return 0;
 }
 
-void rw_hertz_solve_shape(rw_hertz *out, double N, const rw_hertz_shape *s)
+int rw_hertz_solve_shape(rw_hertz *out, double N, const rw_hertz_shape *s)
 {
+    RW_CHECK(check_load(N));
     finish(out, N, s->A, s->B, s->Estar, s->k, s->K, s->E);
+    return 0;
+}
+
+double rw_hertz_shape_stiffness(const rw_hertz_shape *s)
+{
+    rw_hertz h; /* K is the same for every load: that of the unit load */
+    finish(&h, 1.0, s->A, s->B, s->Estar, s->k, s->K, s->E);
+    return h.K;
 }
 
 int rw_hertz_solve(rw_hertz *out, double N, double A, double B, double Estar)
 {
-    RW_CHECK(check_args(N, A, B, Estar));
+    RW_CHECK(check_load(N));
     rw_hertz_shape s;
     RW_CHECK(rw_hertz_shape_of(&s, A, B, Estar));
-    rw_hertz_solve_shape(out, N, &s);
-    return 0;
+    return rw_hertz_solve_shape(out, N, &s);
 }
 
 double rw_hertz_cut_load(double q)
@@ -259,9 +272,9 @@ int rw_hertz_cut_scale(double qc, double *s)
 
 int rw_hertz_stiffness(double *out_K, double A, double B, double Estar)
 {
-    rw_hertz h;
-    RW_CHECK(rw_hertz_solve(&h, 1.0, A, B, Estar));
-    *out_K = h.K;
+    rw_hertz_shape s;
+    RW_CHECK(rw_hertz_shape_of(&s, A, B, Estar));
+    *out_K = rw_hertz_shape_stiffness(&s);
     return 0;
 }
 

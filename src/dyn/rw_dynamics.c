@@ -909,11 +909,8 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
         for (int i = 1; i < n; i++) w->p[i].N = 0;
     } else {
         /* common vertical approach z: sum K ((z - g) cos)^1.5 cos = Q (convex, increasing) */
-        for (int i = 0; i < n; i++) {
-            rw_hertz unit; /* the spring constant K of N = K delta^1.5, from a unit load */
-            rw_hertz_solve_shape(&unit, 1.0, &sh[i]);
-            K[i] = unit.K;
-        }
+        for (int i = 0; i < n; i++)
+            K[i] = rw_hertz_shape_stiffness(&sh[i]);
         int im = 0;
         for (int i = 0; i < n; i++)
             if (gs->p[i].separation <= sep0) { im = i; break; }
@@ -942,9 +939,7 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
         cpoint *p = &w->p[i];
         if (p->N > 0) {
             rw_hertz h;
-            if (!isfinite(p->N))
-                return RW_ERROR(RW_EINPUT, "Hertz: normal force N = %g must be >= 0", p->N);
-            rw_hertz_solve_shape(&h, p->N, &sh[i]);
+            RW_CHECK(rw_hertz_solve_shape(&h, p->N, &sh[i]));
             p->a = h.a;
             p->b = h.b;
             p->pen = h.delta;
