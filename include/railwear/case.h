@@ -97,4 +97,8 @@ void rw_case_free(rw_case *c);
 /* Human-readable summary for --check. */
 void rw_case_print_summary(FILE *out, const rw_case *c);
 
+/* What ends one of `parts` equal parts of a wheel step, as text: "0.4 mm" of wear, or
+ * "45 km" with step_scaling fixed_mileage. */
+void rw_case_wheel_step_text(char *buf, size_t size, const rw_case_campaign *c, int parts);
+
 #endif

@@ -934,6 +934,7 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
 
     /* wheels: scale, smooth, remove along the normal; cracks (004 eqs. 12-17) */
     double *depth = cp->work;
+    double removed = 0;
     double *scratch = cp->work + n;
     double *net = cp->work + 2 * n;
     for (int w = 0; w < cp->nwheels; w++) {
@@ -952,8 +953,10 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
         rw_profile_free(cp->wheel[w]);
         cp->wheel[w] = next;
         double *cum = cp->wheel_wear_cum + (size_t)w * n;
-        for (size_t i = 0; i < n; i++)
+        for (size_t i = 0; i < n; i++) {
             cum[i] += depth[i];
+            removed = fmax(removed, depth[i]);
+        }
         const double *cl = rw_wearacc_wheel_crack(cp->acc[w], w);
         if (cl)
             RW_CHECK(rw_rcf_step(cp->wheel_crack + (size_t)w * n, net, scratch, cl, depth, n, cp->wgrid.ds, scale,
@@ -967,6 +970,7 @@ static int remove_wear(rw_campaign *cp, rw_step_record *rec, double depth_target
             rv[i] += km * rd[i];
     }
     cp->rail_virtual_weight += km;
+    rec->removed_max += removed;
     if (rec->nsub < RW_MAX_SUBSTEPS) {
         const double *cum = cp->wheel_wear_cum + (size_t)cp->report_wheel * n;
         rec->sub_km[rec->nsub] = cp->mileage_km + rec->km_step;
@@ -994,13 +998,15 @@ static int wheel_step(rw_campaign *cp, rw_step_record *rec)
     double part_km = c->campaign.wheel_step_km / nsub;
     rec->km_step = 0;
     rec->nsub = 0;
+    rec->removed_max = 0;
     for (int j = 0; j < nsub; j++) {
         line_pass pass = dynamics_pass;
         if (j > 0) {
-            /* a flange worn by j parts along its normal (>= 29 deg) moves the pair by at
-               most j part / sin(29 deg) ~ 2.1 j part: bound 3 j part */
+            /* a flange worn by d along its normal (>= 29 deg) moves the pair by at most
+               d / sin(29 deg) ~ 2.1 d: bound 3 d, d the deepest wear any wheel has lost in
+               this step (above j parts when the mean or a mileage sets the step) */
             pass.replay = 1;
-            pass.max_shift = 3.0 * part * j;
+            pass.max_shift = 3.0 * rec->removed_max;
         }
         RW_CHECK(accumulate(cp, rec, ambient, &pass));
         RW_CHECK(remove_wear(cp, rec, part, part_km));

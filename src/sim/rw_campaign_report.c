@@ -19,11 +19,12 @@ int rw_campaign_report_write(rw_campaign *cp, const rw_campaign_results *res)
     fprintf(o, "# railwear report: %s\n\n", c->name);
     if (c->description && c->description[0])
         fprintf(o, "%s\n\n", c->description);
+    char step[48];
+    rw_case_wheel_step_text(step, sizeof step, &c->campaign, 1);
     fprintf(o, "Vehicle %s (%zu wheel pairs) on line %s (%.2f km). %d rail step(s) of %.2f mm x %d wheel "
-               "step(s) of %.2f mm. Wall time %.1f s.\n\n",
+               "step(s) of %s. Wall time %.1f s.\n\n",
             c->vehicle.name, cp->npairs, c->line.name, cp->line_length / 1000.0, c->campaign.rail_steps,
-            c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps, c->campaign.wheel_step_depth * 1e3,
-            cp->wall_s);
+            c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps, step, cp->wall_s);
     if (cp->ndir > 1)
         fprintf(o, "Two-way running (campaign.operation shuttle): every wheel step runs the line out and back, "
                    "the vehicle turned on the return trip; wheels are named by their places on the way out, "

@@ -212,6 +212,16 @@ void rw_case_free(rw_case *c)
     rw_cfg_free(&rw_case_schema, c);
 }
 
+void rw_case_wheel_step_text(char *buf, size_t size, const rw_case_campaign *c, int parts)
+{
+    if (parts < 1)
+        parts = 1;
+    if (c->step_scaling == RW_STEP_FIXED_MILEAGE)
+        snprintf(buf, size, "%.6g km", c->wheel_step_km / parts);
+    else
+        snprintf(buf, size, "%.3g mm", c->wheel_step_depth * 1e3 / parts);
+}
+
 void rw_case_print_summary(FILE *out, const rw_case *c)
 {
     fprintf(out, "case: %s\n", c->name ? c->name : "(unnamed)");
@@ -230,17 +240,15 @@ void rw_case_print_summary(FILE *out, const rw_case *c)
             c->wheel.material.name ? c->wheel.material.name : "?");
     fprintf(out, "  rail:     %s, material %s\n", c->rail.profile ? c->rail.profile : c->rail.generate,
             c->rail.material.name ? c->rail.material.name : "?");
-    if (c->campaign.step_scaling == RW_STEP_FIXED_MILEAGE)
-        fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %.6g km, sample every %.2f m\n",
-                c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
-                c->campaign.wheel_step_km, c->campaign.sample_distance);
-    else
-        fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %.3g mm, sample every %.2f m\n",
-                c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps,
-                c->campaign.wheel_step_depth * 1e3, c->campaign.sample_distance);
+    char step[48], part[48];
+    rw_case_wheel_step_text(step, sizeof step, &c->campaign, 1);
+    rw_case_wheel_step_text(part, sizeof part, &c->campaign, c->campaign.wear_substeps);
+    fprintf(out, "  campaign: %d rail step(s) of %.3g mm x %d wheel step(s) of %s, sample every %.2f m\n",
+            c->campaign.rail_steps, c->campaign.rail_step_depth * 1e3, c->campaign.wheel_steps, step,
+            c->campaign.sample_distance);
     if (c->campaign.wear_substeps > 1)
-        fprintf(out, "            each wheel step removed in %d parts of %.3f mm (kinematic replay between them)\n",
-                c->campaign.wear_substeps, c->campaign.wheel_step_depth * 1e3 / c->campaign.wear_substeps);
+        fprintf(out, "            each wheel step removed in %d parts of %s (kinematic replay between them)\n",
+                c->campaign.wear_substeps, part);
     fprintf(out, "  damage:   FASTSIM %d x %d cells, bins %.2f mm, %s contact\n", c->damage.nx, c->damage.ny,
             c->damage.bin * 1e3, c->damage.contact.model == RW_CONTACT_KP ? "Kik-Piotrowski" : "Hertz");
 }
