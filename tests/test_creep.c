@@ -250,18 +250,18 @@ static void test_lateral_creepage_formula(void **state)
     (void)state;
     const double V = 20, psi = 0.01, yd = 0.05, r0 = 0.46;
     /* tread: no lead, no vertical motion */
-    assert_close(rw_creep_lateral_velocity(1, yd - V * psi, 0, 0, 0), yd - V * psi, 1e-15, 0);
-    assert_close(rw_creep_lateral_velocity(-1, yd - V * psi, 0, 0, 0), -(yd - V * psi), 1e-15, 0);
+    assert_close(rw_creep_lateral_velocity(1, yd - V * psi, 0, 0, 0, 1), yd - V * psi, 1e-15, 0);
+    assert_close(rw_creep_lateral_velocity(-1, yd - V * psi, 0, 0, 0, 1), -(yd - V * psi), 1e-15, 0);
     /* flange, left (sg +1, x > 0 for psi > 0) and right (x < 0) */
     for (double del = 0.2; del < 1.3; del += 0.1) {
         double x = r0 * tan(del) * psi;
-        double eL = rw_creep_lateral_velocity(1, -V * psi, 0, V * x / r0, del) / V;
-        double eR = rw_creep_lateral_velocity(-1, -V * psi, 0, -V * x / r0, del) / V;
+        double eL = rw_creep_lateral_velocity(1, -V * psi, 0, V * x / r0, sin(del), cos(del)) / V;
+        double eR = rw_creep_lateral_velocity(-1, -V * psi, 0, -V * x / r0, sin(del), cos(del)) / V;
         assert_close(eL, -psi / cos(del), 1e-12, 0);
         assert_close(eR, psi / cos(del), 1e-12, 0);
     }
     /* the vertical term enters with sin(delta) */
-    assert_close(rw_creep_lateral_velocity(1, 0, 0.3, 0, 0.5), 0.3 * sin(0.5), 1e-15, 0);
+    assert_close(rw_creep_lateral_velocity(1, 0, 0.3, 0, sin(0.5), cos(0.5)), 0.3 * sin(0.5), 1e-15, 0);
 }
 
 /* The same on real profiles: S1002 on 60E1 1:40, a wheelset yawed by 10 mrad and
@@ -284,7 +284,7 @@ static void test_lateral_creepage_flange(void **state)
         const rw_wrgeom_point *pt = &st.side[s].p[0];
         double del = pt->contact_angle;
         assert_true(del > 1.0); /* flange */
-        double eta = rw_creep_lateral_velocity(sg, -V * psi, 0, V * pt->x / r0, del) / V;
+        double eta = rw_creep_lateral_velocity(sg, -V * psi, 0, V * pt->x / r0, sin(del), cos(del)) / V;
         double usual = -sg * psi / cos(del) * (cos(del) * cos(del) + pt->rolling_radius / r0 * sin(del) * sin(del));
         print_message("side %d: delta %.3f rad, x %.2f mm, eta %.5f, -sg psi/cos %.5f\n", s, del, pt->x * 1e3, eta,
                       -sg * psi / cos(del));

@@ -71,8 +71,9 @@ int rw_creep_solve(rw_creep_output *out, const char *law, const rw_creep_input *
                    const rw_creep_params *par);
 
 /* Lateral slip velocity of the wheel relative to the rail in the contact plane of a
- * point with contact angle delta (rad, positive towards the flange) on side sg
- * (+1 left, -1 right), m/s; the lateral creepage is this over the speed.
+ * point with contact angle delta (rad, positive towards the flange; given by its sine
+ * and cosine, which the caller has) on side sg (+1 left, -1 right), m/s; the lateral
+ * creepage is this over the speed.
  *   v_lat = sg (dy/dt - V psi) cos(delta) + (vz - omega x) sin(delta)
  * with vz the vertical velocity of the wheel at the point from the wheelset's rise
  * and roll, and omega x the downward velocity of the wheel's material at a point
@@ -80,7 +81,8 @@ int rw_creep_solve(rw_creep_output *out, const char *law, const rw_creep_input *
  * psi (the contact lead), and the yaw part becomes -sg psi V / cos(delta), the
  * usual form of Garg & Dukkipati (docs/references.md [GD84]); on the tread
  * (delta ~ 0, x ~ 0) it is sg (dy/dt - V psi). */
-double rw_creep_lateral_velocity(double sg, double dydt_minus_Vpsi, double vz, double omega_x, double delta);
+double rw_creep_lateral_velocity(double sg, double dydt_minus_Vpsi, double vz, double omega_x, double sin_delta,
+                                  double cos_delta);
 
 /* The individual laws (also reachable through the table). */
 int rw_creep_linear(rw_creep_output *out, const rw_creep_input *in, const rw_creep_params *par);

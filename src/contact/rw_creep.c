@@ -160,7 +160,8 @@ int rw_creep_solve(rw_creep_output *out, const char *law, const rw_creep_input *
     return l->solve(out, in, par);
 }
 
-double rw_creep_lateral_velocity(double sg, double dydt_minus_Vpsi, double vz, double omega_x, double delta)
+double rw_creep_lateral_velocity(double sg, double dydt_minus_Vpsi, double vz, double omega_x, double sin_delta,
+                                  double cos_delta)
 {
-    return sg * dydt_minus_Vpsi * cos(delta) + (vz - omega_x) * sin(delta);
+    return sg * dydt_minus_Vpsi * cos_delta + (vz - omega_x) * sin_delta;
 }

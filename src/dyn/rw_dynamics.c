@@ -71,6 +71,7 @@ typedef struct cpoint {
     double xi0, c_eps, eta, phi, xi;
     double e;                        /* lateral arm from the wheelset centre */
     double lead;                     /* longitudinal position ahead of the wheel centre, m */
+    double sd, cd;                   /* sine and cosine of the contact angle */
     double Fx, Fy, Mz;
     rw_kalker_cij C;
     rw_kalker_linear lin;            /* the linear forces' parts without xi, per spin solve */
@@ -894,8 +895,9 @@ static int wheel_normal(const rw_dynamics *d, const rw_wrgeom_side *gs, double Q
         p->tip = gs->p[i]; /* own copy: gs may be a temporary of the caller */
         p->g = &p->tip;
         double R = p->g->rolling_radius, del = p->g->contact_angle;
-        cd[i] = cos(del);
-        if (cd[i] < 0.05) cd[i] = 0.05;
+        p->sd = sin(del);
+        p->cd = cos(del);
+        cd[i] = p->cd < 0.05 ? 0.05 : p->cd;
         A[i] = cd[i] / (2 * R);
         B[i] = 0.5 * (p->g->curv_wheel + p->g->curv_rail);
         if (B[i] < 0.5) B[i] = 0.5;          /* near-conformal: keep Hertz solvable (radius <= 1 m) */
@@ -1087,7 +1089,7 @@ static void wheel_creepages(const rw_dynamics *d, size_t k, const track_ctx *tc,
     for (int i = 0; i < w->n; i++) {
         cpoint *p = &w->p[i];
         const rw_wrgeom_point *g = p->g;
-        double del = g->contact_angle, sd = sin(del), cdl = cos(del), r = g->rolling_radius;
+        double del = g->contact_angle, sd = p->sd, cdl = p->cd, r = g->rolling_radius;
         p->e = g->y_track - pg->ylook[s]; /* lateral arm from the wheelset centre */
         /* 002 §2.3: contact-point velocity of the wheel relative to the rail */
         p->xi0 = (V * (1 - kap * pg->yw) - Oz * p->e - V * r / pr->r0) / Ve;
@@ -1101,7 +1103,7 @@ static void wheel_creepages(const rw_dynamics *d, size_t k, const track_ctx *tc,
            at the lead (creep.h) */
         double vz = (pg->gs.dz_dy + pg->gs.droll_dy * p->e) * pg->ydr;
         double omega_x = lead ? V * p->lead / pr->r0 : 0.0;
-        p->eta = rw_creep_lateral_velocity(sg, yd - V * psi, vz, omega_x, del) / Ve;
+        p->eta = rw_creep_lateral_velocity(sg, yd - V * psi, vz, omega_x, sd, cdl) / Ve;
         p->phi = (-sd * V / pr->r0 + sg * cdl * Oz) / Ve;
         p->mu = rw_line_friction(d->line, pg->sp, rw_line_zone_of_angle(d->line, del));
     }
@@ -1143,7 +1145,7 @@ static void pair_forces(const rw_dynamics *d, size_t k, const pair_geom *pg, pai
         double sg = s == 0 ? 1.0 : -1.0, Fside = 0;
         for (int i = 0; i < o->w[s].n; i++) {
             const cpoint *p = &o->w[s].p[i];
-            double del = p->g->contact_angle, sd = sin(del), cdl = cos(del);
+            double sd = p->sd, cdl = p->cd;
             double flat = sg * (cdl * p->Fy - sd * p->N);
             Fy += flat;
             Fside += flat;
