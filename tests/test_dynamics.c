@@ -804,6 +804,7 @@ static void test_config_schema(void **state)
     assert_int_equal(c.stepper, ref.stepper);
     assert_int_equal(c.contact_lead, ref.contact_lead);
     assert_close(c.max_step, ref.h_max, 1e-15, 0);
+    assert_true(c.rtol == ref.rtol && c.atol == ref.atol); /* the same doubles: runs bit-identical */
     assert_int_equal(c.segments, 1);
     assert_string_equal(rw_dyn_creep_law_names[c.creep_law], "she");
     assert_string_equal(rw_dyn_stepper_names[c.stepper], "msbdf");
@@ -835,6 +836,10 @@ static void test_config_schema(void **state)
     memset(&c, 0, sizeof c);
     assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "max_step: 200\n", "t.yaml", ".", NULL, 0, &c),
                      RW_EINPUT);
+    memset(&c, 0, sizeof c);
+    assert_int_equal(rw_cfg_load_string(&rw_dyn_config_schema, "rtol: 0.5\n", "t.yaml", ".", NULL, 0, &c),
+                     RW_EINPUT);
+    assert_non_null(strstr(rw_error_message(), "rtol"));
 
     /* an index that is no law or stepper is refused by the integrator */
     rw_vehicle *v = free_wheelset(1500, 700, 0.46, 0, 0);

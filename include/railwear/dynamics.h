@@ -119,7 +119,7 @@ typedef struct rw_dyn_options {
 
 /* The `dynamics:` section of a case (rw_dyn_config_schema): what a user chooses
  * about the dynamic runs.  The campaign gives the integrator creep_law, stepper,
- * max_step (as h_max) and contact_lead, builds the contact-geometry tables over
+ * max_step (as h_max), rtol, atol and contact_lead, builds the contact-geometry tables over
  * -y_range..+y_range, and cuts the line's first run_length metres into segments
  * runs; the other rw_dyn_options keep RW_DYN_OPTIONS_INIT or come from the
  * campaign and the materials. */
@@ -128,6 +128,7 @@ typedef struct rw_dyn_config {
     int creep_law;      /* rw_dyn_creep_law */
     int stepper;        /* rw_dyn_stepper */
     double max_step;    /* s: rw_dyn_options.h_max (YAML ms) */
+    double rtol, atol;  /* rw_dyn_options.rtol, atol: the integrator's error control */
     double y_range;     /* m: geometry tables from -y_range to +y_range (YAML mm) */
     double y_step;      /* m: geometry table spacing (YAML mm) */
     double run_length;  /* m of the line simulated from its start (0 = the whole line) */

@@ -162,6 +162,13 @@ static const rw_cfg_key config_keys[] = {
      .help = "GSL odeiv2 stepper (rk4: fixed steps of max_step)"},
     {.name = "max_step", .type = RW_CFG_DOUBLE, .unit = "ms", .scale = 1e-3, .min = 0.001, .max = 100, .def = "20",
      .offset = offsetof(rw_dyn_config, max_step), .help = "largest integration step"},
+    {.name = "rtol", .type = RW_CFG_DOUBLE, .min = 1e-6, .max = 0.1, .def = "1e-3",
+     .offset = offsetof(rw_dyn_config, rtol),
+     .help = "relative error per integration step on every state (docs/performance.md, \"The integrator's "
+             "tolerance\")"},
+    {.name = "atol", .type = RW_CFG_DOUBLE, .min = 1e-10, .max = 1e-2, .def = "1e-5",
+     .offset = offsetof(rw_dyn_config, atol),
+     .help = "absolute error per integration step on every state (m, rad, m/s, rad/s alike)"},
     {.name = "y_range", .type = RW_CFG_DOUBLE, .unit = "mm", .scale = 1e-3, .min = 1, .max = 40, .def = "14",
      .offset = offsetof(rw_dyn_config, y_range),
      .help = "contact-geometry tables cover lateral shifts -y_range..+y_range"},

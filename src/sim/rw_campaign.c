@@ -704,6 +704,8 @@ static int campaign_setup(rw_campaign *cp, const rw_case *c, const rw_campaign_o
     dopt.creep_law = c->dynamics.creep_law;
     dopt.stepper = c->dynamics.stepper;
     dopt.h_max = c->dynamics.max_step;
+    dopt.rtol = c->dynamics.rtol;
+    dopt.atol = c->dynamics.atol;
     dopt.contact_lead = c->dynamics.contact_lead;
     if (c->dynamics.run_length > 0)
         dopt.s_end = cp->line_length;
