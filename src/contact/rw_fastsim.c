@@ -276,6 +276,23 @@ march_block(rw_fastsim_ws *restrict ws, const double *restrict shape, int j0, co
 }
 
 #ifdef RW_FASTSIM_SSE2
+/* Cells c0 and c1 of a pair of SSE2 lanes: traction, slip velocity and stick flag
+ * (m the slip mask). */
+static inline __attribute__((always_inline)) void store_pair(rw_fastsim_ws *restrict ws, size_t c0, size_t c1,
+                                                             __m128d px, __m128d py, __m128d sx, __m128d sy, int m)
+{
+    _mm_storel_pd(ws->px + c0, px);
+    _mm_storeh_pd(ws->px + c1, px);
+    _mm_storel_pd(ws->py + c0, py);
+    _mm_storeh_pd(ws->py + c1, py);
+    _mm_storel_pd(ws->sx + c0, sx);
+    _mm_storeh_pd(ws->sx + c1, sx);
+    _mm_storel_pd(ws->sy + c0, sy);
+    _mm_storeh_pd(ws->sy + c1, sy);
+    ws->stick[c0] = !(m & 1);
+    ws->stick[c1] = !(m & 2);
+}
+
 /* march_block for BLK = 8 strips as four pairs of SSE2 lanes: the same
  * operations in the same order as march_block (bit-identical results),
  * stick/slip by masks.  Eight independent chains hide the latency of the
@@ -285,9 +302,6 @@ static void march_block_sse2(rw_fastsim_ws *restrict ws, const double *restrict 
                              const march_coef *restrict k)
 {
     const int nx = ws->nx;
-    double *restrict PX = ws->px, *restrict PY = ws->py;
-    double *restrict SX = ws->sx, *restrict SY = ws->sy;
-    unsigned char *restrict ST = ws->stick;
     double px[BLK], py[BLK], wx[BLK], wyA[BLK], wyB[BLK], sf[BLK];
     double ex[BLK], eyA[BLK], eyB[BLK], lo2[BLK], hi2[BLK];
     size_t base[BLK];
@@ -343,16 +357,7 @@ static void march_block_sse2(rw_fastsim_ws *restrict ws, const double *restrict 
                 sx = _mm_mul_pd(sfc, _mm_sub_pd(npx, ax));
                 sy = _mm_mul_pd(sfc, _mm_sub_pd(npy, ay));
             }
-            _mm_storel_pd(PX + c0, npx);
-            _mm_storeh_pd(PX + c1, npx);
-            _mm_storel_pd(PY + c0, npy);
-            _mm_storeh_pd(PY + c1, npy);
-            _mm_storel_pd(SX + c0, sx);
-            _mm_storeh_pd(SX + c1, sx);
-            _mm_storel_pd(SY + c0, sy);
-            _mm_storeh_pd(SY + c1, sy);
-            ST[c0] = !(m & 1);
-            ST[c1] = !(m & 2);
+            store_pair(ws, c0, c1, npx, npy, sx, sy, m);
             vpx[h] = npx;
             vpy[h] = npy;
         }
@@ -390,10 +395,10 @@ static double slip_speed(const rw_friction *f, double sf, double qa, double pn)
 }
 
 /* One strip with slip-dependent friction (001 eq. 8): stick test with the
- * static mu0, slip traction mu(w) pn; f NULL: Coulomb with mu. */
+ * static mu0, slip traction mu(w) pn. */
 static void march_strip_friction(rw_fastsim_ws *restrict ws, const double *restrict shape, int j,
                                  int cell_L, const march_coef *restrict k, double pscale,
-                                 const rw_friction *f, double mu)
+                                 const rw_friction *f)
 {
     const int nx = ws->nx;
     double y = ws->y[j], aj = ws->ha[j], dx = ws->dx[j];
@@ -408,7 +413,7 @@ static void march_strip_friction(rw_fastsim_ws *restrict ws, const double *restr
         double ay = py - (k->ky0 + k->kyx * xm) * step;
         double pn = pscale * shape[c];
         double q = sqrt(ax * ax + ay * ay);
-        double g0 = (f ? f->mu0 : mu) * pn;
+        double g0 = f->mu0 * pn;
         if (q > g0) {
             double sf = k->LV / step;
             if (cell_L) {
@@ -417,8 +422,8 @@ static void march_strip_friction(rw_fastsim_ws *restrict ws, const double *restr
                 sf = cell_sf(k->xi - k->phi * y, k->eta + k->phi * xm, wxs, wys, k->V, lo * lo,
                              hi * hi);
             }
-            double w = f ? slip_speed(f, sf, q, pn) : sf * (q - g0);
-            double r = (f ? rw_friction_mu(f, w) * pn : g0) / q;
+            double w = slip_speed(f, sf, q, pn);
+            double r = rw_friction_mu(f, w) * pn / q;
             px = ax * r;
             py = ay * r;
             ws->sx[c] = -w * ax / q;
@@ -435,6 +440,147 @@ static void march_strip_friction(rw_fastsim_ws *restrict ws, const double *restr
         ws->py[c] = py;
     }
 }
+
+/* One cell c of the Coulomb march of a patch strip: the traction (*px, *py) of the cell
+ * before it becomes this cell's, from the increment (wxs, wys) over the cell, the bound
+ * g0 = mu pn and the slip-velocity factor sf (cell_L: V |e| / |w| with e = (ex, ey)). */
+static inline __attribute__((always_inline)) void
+coulomb_cell(rw_fastsim_ws *restrict ws, size_t c, double g0, double *px, double *py, double wxs, double wys,
+             double sf, const int cell_L, double ex, double ey, double V, double lo2, double hi2)
+{
+    double ax = *px - wxs, ay = *py - wys;
+    double q = sqrt(ax * ax + ay * ay);
+    if (q > g0) {
+        if (cell_L)
+            sf = cell_sf(ex, ey, wxs, wys, V, lo2, hi2);
+        double w = sf * (q - g0);
+        double r = g0 / q;
+        *px = ax * r;
+        *py = ay * r;
+        ws->sx[c] = -w * ax / q;
+        ws->sy[c] = -w * ay / q;
+        ws->stick[c] = 0;
+    } else {
+        *px = ax;
+        *py = ay;
+        ws->sx[c] = 0.0;
+        ws->sy[c] = 0.0;
+        ws->stick[c] = 1;
+    }
+    ws->px[c] = *px;
+    ws->py[c] = *py;
+}
+
+/* Per-strip constants of a block of patch strips, one entry per lane. */
+typedef struct patch_lanes {
+    double *px, *py, *wx, *ky0, *kyx, *aj, *dx, *sf, *ex, *eta, *phi, *lo2, *hi2;
+    size_t *base;
+} patch_lanes;
+
+/* Lane l of a block of patch strips: strip j's constants from its coefficients k and its
+ * first cell, a half step from the leading edge (Coulomb friction mu). */
+static inline __attribute__((always_inline)) void
+patch_start(rw_fastsim_ws *restrict ws, const double *restrict shape, int j, int l, const int cell_L,
+            const march_coef *restrict k, double mu, const patch_lanes *a)
+{
+    const double y = ws->y[j], dx = ws->dx[j], st = 0.5 * dx, aj = ws->ha[j];
+    a->aj[l] = aj;
+    a->dx[l] = dx;
+    a->base[l] = (size_t)j * (size_t)ws->nx;
+    a->wx[l] = (k->kx0 + k->kxy * y) * dx;
+    a->ky0[l] = k->ky0;
+    a->kyx[l] = k->kyx;
+    a->ex[l] = k->xi - k->phi * y;
+    a->eta[l] = k->eta;
+    a->phi[l] = k->phi;
+    const double xm = aj - 0.25 * dx, lo = k->Lmin / st, hi = k->Lmax / st;
+    a->px[l] = a->py[l] = 0.0;
+    coulomb_cell(ws, a->base[l], mu * shape[a->base[l]], &a->px[l], &a->py[l], 0.5 * a->wx[l],
+                 (k->ky0 + k->kyx * xm) * st, k->LV / st, cell_L, a->ex[l], k->eta + k->phi * xm, k->V,
+                 lo * lo, hi * hi);
+    const double lo1 = k->Lmin / dx, hi1 = k->Lmax / dx;
+    a->sf[l] = k->LV / dx;
+    a->lo2[l] = lo1 * lo1;
+    a->hi2[l] = hi1 * hi1;
+}
+
+/* Strips j0 .. j0+nl-1 of a patch with Coulomb friction mu, side by side (as march_block),
+ * strip j0+l with its own coefficients k[l].  Inlined with constant nl so the lanes
+ * unroll into independent chains. */
+static inline __attribute__((always_inline)) void
+march_patch_block(rw_fastsim_ws *restrict ws, const double *restrict shape, int j0, const int nl,
+                  const int cell_L, const march_coef *restrict k, double mu)
+{
+    const int nx = ws->nx;
+    double px[LANES], py[LANES], wx[LANES], ky0[LANES], kyx[LANES], aj[LANES], dx[LANES], sf[LANES];
+    double ex[LANES], eta[LANES], phi[LANES], lo2[LANES], hi2[LANES];
+    size_t base[LANES];
+    const patch_lanes lanes = {px, py, wx, ky0, kyx, aj, dx, sf, ex, eta, phi, lo2, hi2, base};
+#pragma GCC unroll 4
+    for (int l = 0; l < nl; l++)
+        patch_start(ws, shape, j0 + l, l, cell_L, k + l, mu, &lanes);
+    for (int i = 1; i < nx; i++) {
+#pragma GCC unroll 4
+        for (int l = 0; l < nl; l++) {
+            const size_t c = base[l] + (size_t)i;
+            const double xm = aj[l] - i * dx[l];
+            coulomb_cell(ws, c, mu * shape[c], &px[l], &py[l], wx[l], (ky0[l] + kyx[l] * xm) * dx[l], sf[l],
+                         cell_L, ex[l], eta[l] + phi[l] * xm, k[l].V, lo2[l], hi2[l]);
+        }
+    }
+}
+
+#ifdef RW_FASTSIM_SSE2
+/* march_patch_block for LANES strips, one flexibility (no cell_L), as two pairs of SSE2
+ * lanes: coulomb_cell's operations in its order (bit-identical), stick/slip by masks,
+ * the square root and the three divisions of a slip cell for two strips at once. */
+static void march_patch_sse2(rw_fastsim_ws *restrict ws, const double *restrict shape, int j0,
+                             const march_coef *restrict k, double mu)
+{
+    const int nx = ws->nx;
+    double px[LANES], py[LANES], wx[LANES], ky0[LANES], kyx[LANES], aj[LANES], dx[LANES], sf[LANES];
+    double ex[LANES], eta[LANES], phi[LANES], lo2[LANES], hi2[LANES];
+    size_t base[LANES];
+    const patch_lanes lanes = {px, py, wx, ky0, kyx, aj, dx, sf, ex, eta, phi, lo2, hi2, base};
+    for (int l = 0; l < LANES; l++)
+        patch_start(ws, shape, j0 + l, l, 0, k + l, mu, &lanes);
+    __m128d vpx[LANES / 2], vpy[LANES / 2];
+    for (int h = 0; h < LANES / 2; h++) {
+        vpx[h] = _mm_loadu_pd(px + 2 * h);
+        vpy[h] = _mm_loadu_pd(py + 2 * h);
+    }
+    const __m128d vmu = _mm_set1_pd(mu), sign = _mm_set1_pd(-0.0);
+    for (int i = 1; i < nx; i++) {
+        const __m128d di = _mm_set1_pd((double)i);
+#pragma GCC unroll 2
+        for (int h = 0; h < LANES / 2; h++) {
+            const size_t c0 = base[2 * h] + (size_t)i, c1 = base[2 * h + 1] + (size_t)i;
+            __m128d g0 = _mm_mul_pd(vmu, _mm_set_pd(shape[c1], shape[c0]));
+            const __m128d vdx = _mm_loadu_pd(dx + 2 * h);
+            __m128d xm = _mm_sub_pd(_mm_loadu_pd(aj + 2 * h), _mm_mul_pd(di, vdx));
+            __m128d wys = _mm_mul_pd(_mm_add_pd(_mm_loadu_pd(ky0 + 2 * h), _mm_mul_pd(_mm_loadu_pd(kyx + 2 * h), xm)), vdx);
+            __m128d ax = _mm_sub_pd(vpx[h], _mm_loadu_pd(wx + 2 * h));
+            __m128d ay = _mm_sub_pd(vpy[h], wys);
+            __m128d q = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(ax, ax), _mm_mul_pd(ay, ay)));
+            __m128d slip = _mm_cmpgt_pd(q, g0);
+            int m = _mm_movemask_pd(slip);
+            __m128d npx = ax, npy = ay, sx = _mm_setzero_pd(), sy = _mm_setzero_pd();
+            if (m) {
+                __m128d w = _mm_mul_pd(_mm_loadu_pd(sf + 2 * h), _mm_sub_pd(q, g0));
+                __m128d r = _mm_div_pd(g0, q);
+                __m128d nw = _mm_xor_pd(w, sign);
+                npx = _mm_or_pd(_mm_and_pd(slip, _mm_mul_pd(ax, r)), _mm_andnot_pd(slip, ax));
+                npy = _mm_or_pd(_mm_and_pd(slip, _mm_mul_pd(ay, r)), _mm_andnot_pd(slip, ay));
+                sx = _mm_and_pd(slip, _mm_div_pd(_mm_mul_pd(nw, ax), q));
+                sy = _mm_and_pd(slip, _mm_div_pd(_mm_mul_pd(nw, ay), q));
+            }
+            store_pair(ws, c0, c1, npx, npy, sx, sy, m);
+            vpx[h] = npx;
+            vpy[h] = npy;
+        }
+    }
+}
+#endif
 
 static int check_input(const rw_fastsim_input *in)
 {
@@ -661,7 +807,7 @@ int rw_fastsim_solve(rw_fastsim_ws *ws, const rw_fastsim_input *in, rw_fastsim_r
     const double *shape = ws->shape[in->bound];
     if (in->friction) {
         for (int j = 0; j < ny; j++)
-            march_strip_friction(ws, shape, j, cell_L, &k, pscale, in->friction, 0.0);
+            march_strip_friction(ws, shape, j, cell_L, &k, pscale, in->friction);
     } else {
         int j = 0;
 #ifdef RW_FASTSIM_SSE2
@@ -713,25 +859,41 @@ static march_coef strip_coef(const march_coef *k0, int three, double y, double d
 }
 
 /* Semi-elliptic pressure of every strip at the cell centres, scaled to total N;
- * returns the peak. */
+ * returns the peak.  The cells of a strip two at a time (SSE2: the same operations),
+ * summed in cell order afterwards. */
 static double patch_pressure(rw_fastsim_ws *ws, const rw_fastsim_patch *pt, double N)
 {
     const int nx = ws->nx;
+    double *restrict ps = ws->pshape;
     double total = 0.0, pmax = 0.0;
     for (int j = 0; j < ws->ny; j++) {
-        double ha = ws->ha[j], dx = ws->dx[j], sum = 0.0;
-        for (int i = 0; i < nx; i++) {
-            double x = ha - (i + 0.5) * dx, r = ha > 0.0 ? 1.0 - x * x / (ha * ha) : 0.0;
-            double p = pt->pk[j] * sqrt(r > 0.0 ? r : 0.0);
-            ws->pshape[(size_t)j * nx + i] = p;
-            sum += p;
+        const double ha = ws->ha[j], dx = ws->dx[j], pk = pt->pk[j], h2 = ha * ha;
+        double *restrict row = ps + (size_t)j * nx, sum = 0.0;
+        int i = 0;
+#ifdef RW_FASTSIM_SSE2
+        if (ha > 0.0) {
+            const __m128d vha = _mm_set1_pd(ha), vdx = _mm_set1_pd(dx), vh2 = _mm_set1_pd(h2);
+            const __m128d vpk = _mm_set1_pd(pk), one = _mm_set1_pd(1.0), zero = _mm_setzero_pd();
+            for (; i + 2 <= nx; i += 2) {
+                __m128d x = _mm_sub_pd(vha, _mm_mul_pd(_mm_set_pd(i + 1.5, i + 0.5), vdx));
+                __m128d r = _mm_sub_pd(one, _mm_div_pd(_mm_mul_pd(x, x), vh2));
+                _mm_storeu_pd(row + i, _mm_mul_pd(vpk, _mm_sqrt_pd(_mm_max_pd(r, zero))));
+            }
         }
+#endif
+        for (; i < nx; i++) {
+            double x = ha - (i + 0.5) * dx, r = ha > 0.0 ? 1.0 - x * x / h2 : 0.0;
+            row[i] = pk * sqrt(r > 0.0 ? r : 0.0);
+        }
+        for (i = 0; i < nx; i++)
+            sum += row[i];
         total += sum * dx * ws->dy;
     }
     double sc = total > 0.0 ? N / total : 0.0;
     for (size_t c = 0; c < ws->ncell; c++) {
-        ws->pshape[c] *= sc;
-        pmax = fmax(pmax, ws->pshape[c]);
+        double p = ps[c] * sc;
+        ps[c] = p;
+        pmax = p > pmax ? p : pmax; /* fmax: p >= 0 or NaN */
     }
     return pmax;
 }
@@ -760,11 +922,27 @@ int rw_fastsim_solve_patch(rw_fastsim_ws *ws, const rw_fastsim_input *in, const 
         ws->dx[j] = 2.0 * ws->ha[j] / nx;
     }
     out->p_max = patch_pressure(ws, pt, in->N);
-    const double mu = in->friction ? in->friction->mu0 : in->mu;
-    for (int j = 0; j < ws->ny; j++) {
-        march_coef kj = strip_coef(&k, three, pt->y[j], pt->dxi ? pt->dxi[j] : 0.0,
-                                   pt->phi ? pt->phi[j] : in->phi);
-        march_strip_friction(ws, ws->pshape, j, three, &kj, 1.0, in->friction, mu);
+    march_coef kj[LANES];
+    for (int j = 0; j < ws->ny;) {
+        const int nl = ws->ny - j >= LANES && !in->friction ? LANES : 1;
+        for (int l = 0; l < nl; l++)
+            kj[l] = strip_coef(&k, three, pt->y[j + l], pt->dxi ? pt->dxi[j + l] : 0.0,
+                               pt->phi ? pt->phi[j + l] : in->phi);
+        if (in->friction)
+            march_strip_friction(ws, ws->pshape, j, three, kj, 1.0, in->friction);
+#ifdef RW_FASTSIM_SSE2
+        else if (nl == LANES && !three)
+            march_patch_sse2(ws, ws->pshape, j, kj, in->mu);
+#endif
+        else if (nl == LANES && three)
+            march_patch_block(ws, ws->pshape, j, LANES, 1, kj, in->mu);
+        else if (nl == LANES)
+            march_patch_block(ws, ws->pshape, j, LANES, 0, kj, in->mu);
+        else if (three)
+            march_patch_block(ws, ws->pshape, j, 1, 1, kj, in->mu);
+        else
+            march_patch_block(ws, ws->pshape, j, 1, 0, kj, in->mu);
+        j += nl;
     }
     reduce_strips(ws, ws->pshape, 1.0, out);
     out->L = L;
