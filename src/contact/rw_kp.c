@@ -6,6 +6,10 @@
 #include <stddef.h>
 #include <stdlib.h>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "railwear/error.h"
 #include "railwear/hertz.h"
 #include "railwear/roots.h"
@@ -77,32 +81,40 @@ static const double *quad_nodes(void)
 /* int over the strip u - u_max in [c1, c2], x in [-xl, xl] of sqrt(xl^2 - x^2) / r (KP-4):
  * the lateral integral in closed form, asinh(c2/q) - asinh(c1/q) = ln of one ratio
  * (q = xl sin(theta)), x = xl sin(theta), theta = (pi/2) t^2 so the logarithmic
- * singularity at r = 0 is integrable by Gauss-Legendre in t. */
+ * singularity at r = 0 is integrable by Gauss-Legendre in t.  The ratios two nodes at a
+ * time (SSE2: the same operations), the logarithms summed in node order. */
 static double strip_s2(double xl, double c1, double c2)
 {
     if (!(xl > 0.0))
         return 0.0;
     const double *nd = quad_nodes();
-    double sum = 0.0, a1 = fabs(c1), a2 = fabs(c2);
-    for (int k = 0; k < 8; k++) {
+    double sum = 0.0, a1 = fabs(c1), a2 = fabs(c2), arg[8];
+    /* asinh(a / q) = ln((a + sqrt(a^2 + q^2)) / q), asinh odd */
+    const int side = c1 >= 0.0 ? 1 : (c2 <= 0.0 ? -1 : 0);
+    int k = 0;
+#if defined(__SSE2__)
+    const __m128d va1 = _mm_set1_pd(a1), va2 = _mm_set1_pd(a2), vxl = _mm_set1_pd(xl);
+    const __m128d s1 = _mm_set1_pd(a1 * a1), s2 = _mm_set1_pd(a2 * a2);
+    for (; k < 8; k += 2) {
+        __m128d q = _mm_mul_pd(vxl, _mm_set_pd(nd[2 * k + 3], nd[2 * k + 1])), q2 = _mm_mul_pd(q, q);
+        __m128d r1 = _mm_add_pd(va1, _mm_sqrt_pd(_mm_add_pd(s1, q2)));
+        __m128d r2 = _mm_add_pd(va2, _mm_sqrt_pd(_mm_add_pd(s2, q2)));
+        __m128d v = side > 0 ? _mm_div_pd(r2, r1)
+                             : (side < 0 ? _mm_div_pd(r1, r2) : _mm_div_pd(_mm_mul_pd(r1, r2), q2));
+        _mm_storeu_pd(arg + k, v);
+    }
+#endif
+    for (; k < 8; k++) {
         double q = xl * nd[2 * k + 1], q2 = q * q;
         double r1 = a1 + sqrt(a1 * a1 + q2), r2 = a2 + sqrt(a2 * a2 + q2);
-        /* asinh(a / q) = ln((a + sqrt(a^2 + q^2)) / q), asinh odd */
-        double v = c1 >= 0.0 ? log(r2 / r1) : (c2 <= 0.0 ? log(r1 / r2) : log(r1 * r2 / q2));
-        sum += nd[2 * k] * v;
+        arg[k] = side > 0 ? r2 / r1 : (side < 0 ? r1 / r2 : r1 * r2 / q2);
     }
+    for (k = 0; k < 8; k++)
+        sum += nd[2 * k] * log(arg[k]);
     return 2.0 * xl * xl * sum;
 }
 
-/* Linear interpolation of v at u in the samples (i the interval found for u). */
-static double lerp_at(const rw_kp_gap *g, const double *v, size_t i, double u)
-{
-    if (g->n == 1)
-        return v[0];
-    double t = (u - g->u[i]) / (g->u[i + 1] - g->u[i]);
-    return v[i] + t * (v[i + 1] - v[i]);
-}
-
+/* The interval of the samples holding u (0 .. n-2; 0 below the first sample). */
 static size_t interval_of(const rw_kp_gap *g, double u)
 {
     size_t lo = 0, hi = g->n - 1;
@@ -117,6 +129,23 @@ static size_t interval_of(const rw_kp_gap *g, double u)
     }
     return lo;
 }
+
+/* interval_of for u not below the u whose interval is i: walked on from i. */
+static size_t interval_next(const rw_kp_gap *g, size_t i, double u)
+{
+    while (i + 2 < g->n && g->u[i + 1] <= u)
+        i++;
+    return i;
+}
+
+/* Position of u in interval i (n >= 2), for lerp. */
+static double interval_t(const rw_kp_gap *g, size_t i, double u)
+{
+    return (u - g->u[i]) / (g->u[i + 1] - g->u[i]);
+}
+
+/* Linear interpolation of the samples v at position t of interval i. */
+static inline double lerp(const double *v, size_t i, double t) { return v[i] + t * (v[i + 1] - v[i]); }
 
 /* Region edge walking from the minimum k0 in direction dir (+1 / -1) for the level e:
  * where f reaches e, a hump ends it, or the samples end (open: *hit = 1). */
@@ -155,7 +184,8 @@ static int check_gap(const rw_kp_gap *g, int ny)
     return 0;
 }
 
-/* Strips of the region [u1, u2] at level e: geometry interpolated, x_l (KP-2). */
+/* Strips of the region [u1, u2] at level e: centre, R and delta interpolated, x_l (KP-2).
+ * The arc lengths and dR/ds come with strip_arcs once the approach is found (n >= 2). */
 static void fill_strips(rw_kp_patch *p, int ny, const rw_kp_gap *g, double e, double kappa, double u1,
                         double u2)
 {
@@ -163,26 +193,37 @@ static void fill_strips(rw_kp_patch *p, int ny, const rw_kp_gap *g, double e, do
     p->dy = (u2 - u1) / ny;
     p->u_lo = u1;
     p->u_hi = u2;
+    size_t i = interval_of(g, u1 + 0.5 * p->dy);
     for (int j = 0; j < ny; j++) {
         double u = u1 + (j + 0.5) * p->dy;
-        size_t i = interval_of(g, u);
+        i = interval_next(g, i, u);
+        double t = interval_t(g, i, u);
         p->y[j] = u;
-        p->R[j] = lerp_at(g, g->R, i, u);
-        p->delta[j] = lerp_at(g, g->delta, i, u);
-        p->s_wheel[j] = lerp_at(g, g->s_wheel, i, u);
-        p->s_rail[j] = lerp_at(g, g->s_rail, i, u);
-        p->dRds[j] = lerp_at(g, g->dRds, i, u);
-        double gj = e - lerp_at(g, g->f, i, u);
+        p->R[j] = lerp(g->R, i, t);
+        p->delta[j] = lerp(g->delta, i, t);
+        double gj = e - lerp(g->f, i, t);
         double A = cos(p->delta[j]) / (2.0 * p->R[j]);
         p->xl[j] = gj > 0.0 && A > 0.0 ? sqrt(kappa * gj / A) : 0.0;
     }
 }
 
-/* Hertz's eps_x = A a^2 / delta, eps_y = B b^2 / delta for the rolling curvature at
- * sample k and the lateral curvature B (KP-6). */
-static int hertz_ratio(double *ex, double *ey, const rw_kp_gap *g, size_t k, double B)
+/* The strips' wheel and rail arc lengths and dR/ds at their centres (fill_strips). */
+static void strip_arcs(rw_kp_patch *p, const rw_kp_gap *g)
 {
-    double A = cos(g->delta[k]) / (2.0 * g->R[k]);
+    size_t i = p->ny > 0 ? interval_of(g, p->y[0]) : 0;
+    for (int j = 0; j < p->ny; j++) {
+        i = interval_next(g, i, p->y[j]);
+        double t = interval_t(g, i, p->y[j]);
+        p->s_wheel[j] = lerp(g->s_wheel, i, t);
+        p->s_rail[j] = lerp(g->s_rail, i, t);
+        p->dRds[j] = lerp(g->dRds, i, t);
+    }
+}
+
+/* Hertz's eps_x = A a^2 / delta, eps_y = B b^2 / delta for the rolling curvature A
+ * and the lateral curvature B (KP-6). */
+static int hertz_ratio(double *ex, double *ey, double A, double B)
+{
     rw_hertz h;
     RW_CHECK(rw_hertz_solve(&h, 1.0, A, B, 1e11));
     *ex = A * h.a * h.a / h.delta;
@@ -202,11 +243,26 @@ static void empty_patch(rw_kp_patch *p, double delta0)
     p->kappa = 1.0;
 }
 
-/* rw_kp_from_approach with the fixed point of KP-6 started at eps_start (> 0). */
-static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double delta0, double Estar,
-                         const rw_kp_options *opt, double eps_start)
+/* The gap's contact point for the solves on it: the sample k0 of least gap and the
+ * rolling curvature A there (KP-6). */
+typedef struct gap_point {
+    size_t k0;
+    double A;
+} gap_point;
+
+static int gap_point_of(gap_point *gp, const rw_kp_gap *gap, int ny)
 {
     RW_CHECK(check_gap(gap, ny));
+    gp->k0 = rw_index_of_min(gap->f, gap->n);
+    gp->A = cos(gap->delta[gp->k0]) / (2.0 * gap->R[gp->k0]);
+    return 0;
+}
+
+/* rw_kp_from_approach without the strips' arc lengths (strip_arcs), on the contact point
+ * gp of the gap, with the fixed point of KP-6 started at eps_start (> 0). */
+static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, const gap_point *gp, double delta0,
+                         double Estar, const rw_kp_options *opt, double eps_start)
+{
     rw_kp_options o = RW_KP_OPTIONS_INIT;
     if (opt)
         o = *opt;
@@ -214,7 +270,7 @@ static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double 
         return RW_ERROR(RW_EINPUT, "Kik-Piotrowski: approach %g m, E* %g Pa, eps %g out of range", delta0, Estar,
                         o.reduction);
     out->hit_window = 0;
-    size_t k0 = rw_index_of_min(gap->f, gap->n);
+    const size_t k0 = gp->k0;
     if (gap->n < 2) {
         empty_patch(out, delta0);
         return 0;
@@ -228,7 +284,7 @@ static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double 
         if (o.rule != RW_KP_HERTZ_RATIO || !(u2 > u1))
             break;
         double ex, ey; /* KP-6 */
-        RW_CHECK(hertz_ratio(&ex, &ey, gap, k0, eps * delta0 / (0.25 * (u2 - u1) * (u2 - u1))));
+        RW_CHECK(hertz_ratio(&ex, &ey, gp->A, eps * delta0 / (0.25 * (u2 - u1) * (u2 - u1))));
         kappa = ex / ey;
         if (fabs(ey - eps) < 1e-6)
             break;
@@ -273,7 +329,11 @@ static int from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double 
 int rw_kp_from_approach(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double delta0, double Estar,
                         const rw_kp_options *opt)
 {
-    return from_approach(out, ny, gap, delta0, Estar, opt, 0.5);
+    gap_point gp;
+    RW_CHECK(gap_point_of(&gp, gap, ny));
+    RW_CHECK(from_approach(out, ny, gap, &gp, delta0, Estar, opt, 0.5));
+    strip_arcs(out, gap);
+    return 0;
 }
 
 /* Load of the patch with every strip's peak cut at p_cut (KP-7): each strip keeps its
@@ -285,7 +345,7 @@ static double cut_load(const rw_kp_patch *p, double p_cut)
     double el = 0.0, cut = 0.0;
     for (int j = 0; j < p->ny; j++) {
         el += p->xl[j] * p->pk[j];
-        cut += p->xl[j] * fmin(p->pk[j], p_cut);
+        cut += p->xl[j] * (p->pk[j] < p_cut ? p->pk[j] : p_cut); /* fmin: p_cut > 0 */
     }
     return el > 0.0 ? p->N * cut / el : 0.0;
 }
@@ -297,9 +357,11 @@ static int solve_load(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, 
 {
     if (!(N > 0.0) || !isfinite(N))
         return RW_ERROR(RW_EINPUT, "Kik-Piotrowski: normal force %g N must be > 0", N);
+    gap_point gp;
+    RW_CHECK(gap_point_of(&gp, gap, ny));
     double d = guess > 0.0 ? guess : 1e-4, dprev = 0.0, Nprev = 0.0, p = 1.5, eps = 0.5, load = 0.0;
     for (int it = 0; it < 60; it++) {
-        RW_CHECK(from_approach(out, ny, gap, d, Estar, opt, eps));
+        RW_CHECK(from_approach(out, ny, gap, &gp, d, Estar, opt, eps));
         load = cut_load(out, p_cut);
         if (out->N > 0.0)
             eps = out->eps; /* the next approach starts KP-6 where this one ended */
@@ -327,22 +389,25 @@ int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double
 {
     RW_CHECK(solve_load(out, ny, gap, N, Estar, guess, opt, 0.0));
     out->p_elastic = out->p_max;
+    strip_arcs(out, gap);
     return 0;
 }
 
 int rw_kp_solve_cut(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
                     const rw_kp_options *opt, double p_cut)
 {
-    RW_CHECK(rw_kp_solve(out, ny, gap, N, Estar, guess, opt));
+    RW_CHECK(solve_load(out, ny, gap, N, Estar, guess, opt, 0.0));
+    out->p_elastic = out->p_max;
     const double p_el = out->p_max;
-    if (!(p_cut > 0.0) || p_el <= p_cut)
-        return 0;
-    /* Hertz: the approach grows as s^2 >= p0 / p_c (HZ-P's small-cut limit 8 p0 / (3 pi p_c)) */
-    RW_CHECK(solve_load(out, ny, gap, N, Estar, out->approach * p_el / p_cut, opt, p_cut));
-    out->N = cut_load(out, p_cut);
-    for (int j = 0; j < out->ny; j++)
-        out->pk[j] = fmin(out->pk[j], p_cut);
-    out->p_max = fmin(out->p_max, p_cut);
-    out->p_elastic = p_el;
+    if (p_cut > 0.0 && !(p_el <= p_cut)) {
+        /* Hertz: the approach grows as s^2 >= p0 / p_c (HZ-P's small-cut limit 8 p0 / (3 pi p_c)) */
+        RW_CHECK(solve_load(out, ny, gap, N, Estar, out->approach * p_el / p_cut, opt, p_cut));
+        out->N = cut_load(out, p_cut);
+        for (int j = 0; j < out->ny; j++)
+            out->pk[j] = fmin(out->pk[j], p_cut);
+        out->p_max = fmin(out->p_max, p_cut);
+        out->p_elastic = p_el;
+    }
+    strip_arcs(out, gap);
     return 0;
 }
