@@ -531,10 +531,11 @@ march_patch_block(rw_fastsim_ws *restrict ws, const double *restrict shape, int 
 }
 
 #ifdef RW_FASTSIM_SSE2
-/* march_patch_block for LANES strips, one flexibility (no cell_L), as two pairs of SSE2
- * lanes: coulomb_cell's operations in its order (bit-identical), stick/slip by masks,
- * the square root and the three divisions of a slip cell for two strips at once. */
-static void march_patch_sse2(rw_fastsim_ws *restrict ws, const double *restrict shape, int j0,
+/* march_patch_block for LANES strips as two pairs of SSE2 lanes: coulomb_cell's
+ * operations in its order (bit-identical; cell_sf's clamp taken after the root as in
+ * march_block_sse2), stick/slip by masks, the roots and divisions of a slip cell for
+ * two strips at once. */
+static void march_patch_sse2(rw_fastsim_ws *restrict ws, const double *restrict shape, int j0, const int cell_L,
                              const march_coef *restrict k, double mu)
 {
     const int nx = ws->nx;
@@ -543,13 +544,15 @@ static void march_patch_sse2(rw_fastsim_ws *restrict ws, const double *restrict 
     size_t base[LANES];
     const patch_lanes lanes = {px, py, wx, ky0, kyx, aj, dx, sf, ex, eta, phi, lo2, hi2, base};
     for (int l = 0; l < LANES; l++)
-        patch_start(ws, shape, j0 + l, l, 0, k + l, mu, &lanes);
-    __m128d vpx[LANES / 2], vpy[LANES / 2];
+        patch_start(ws, shape, j0 + l, l, cell_L, k + l, mu, &lanes);
+    __m128d vpx[LANES / 2], vpy[LANES / 2], vlo[LANES / 2], vhi[LANES / 2];
     for (int h = 0; h < LANES / 2; h++) {
         vpx[h] = _mm_loadu_pd(px + 2 * h);
         vpy[h] = _mm_loadu_pd(py + 2 * h);
+        vlo[h] = _mm_sqrt_pd(_mm_loadu_pd(lo2 + 2 * h)); /* bounds of |e|/|w| */
+        vhi[h] = _mm_sqrt_pd(_mm_loadu_pd(hi2 + 2 * h));
     }
-    const __m128d vmu = _mm_set1_pd(mu), sign = _mm_set1_pd(-0.0);
+    const __m128d vmu = _mm_set1_pd(mu), sign = _mm_set1_pd(-0.0), V = _mm_set1_pd(k->V);
     for (int i = 1; i < nx; i++) {
         const __m128d di = _mm_set1_pd((double)i);
 #pragma GCC unroll 2
@@ -559,14 +562,24 @@ static void march_patch_sse2(rw_fastsim_ws *restrict ws, const double *restrict 
             const __m128d vdx = _mm_loadu_pd(dx + 2 * h);
             __m128d xm = _mm_sub_pd(_mm_loadu_pd(aj + 2 * h), _mm_mul_pd(di, vdx));
             __m128d wys = _mm_mul_pd(_mm_add_pd(_mm_loadu_pd(ky0 + 2 * h), _mm_mul_pd(_mm_loadu_pd(kyx + 2 * h), xm)), vdx);
-            __m128d ax = _mm_sub_pd(vpx[h], _mm_loadu_pd(wx + 2 * h));
+            const __m128d vwx = _mm_loadu_pd(wx + 2 * h);
+            __m128d ax = _mm_sub_pd(vpx[h], vwx);
             __m128d ay = _mm_sub_pd(vpy[h], wys);
             __m128d q = _mm_sqrt_pd(_mm_add_pd(_mm_mul_pd(ax, ax), _mm_mul_pd(ay, ay)));
             __m128d slip = _mm_cmpgt_pd(q, g0);
             int m = _mm_movemask_pd(slip);
             __m128d npx = ax, npy = ay, sx = _mm_setzero_pd(), sy = _mm_setzero_pd();
             if (m) {
-                __m128d w = _mm_mul_pd(_mm_loadu_pd(sf + 2 * h), _mm_sub_pd(q, g0));
+                __m128d sfc = _mm_loadu_pd(sf + 2 * h);
+                if (cell_L) { /* V |e|/|w|, clamped as cell_sf (NaN -> hi) */
+                    __m128d ey = _mm_add_pd(_mm_loadu_pd(eta + 2 * h), _mm_mul_pd(_mm_loadu_pd(phi + 2 * h), xm));
+                    __m128d vex = _mm_loadu_pd(ex + 2 * h);
+                    __m128d e2 = _mm_add_pd(_mm_mul_pd(vex, vex), _mm_mul_pd(ey, ey));
+                    __m128d w2 = _mm_add_pd(_mm_mul_pd(vwx, vwx), _mm_mul_pd(wys, wys));
+                    __m128d rr = _mm_min_pd(_mm_sqrt_pd(_mm_div_pd(e2, w2)), vhi[h]);
+                    sfc = _mm_mul_pd(V, _mm_max_pd(rr, vlo[h]));
+                }
+                __m128d w = _mm_mul_pd(sfc, _mm_sub_pd(q, g0));
                 __m128d r = _mm_div_pd(g0, q);
                 __m128d nw = _mm_xor_pd(w, sign);
                 npx = _mm_or_pd(_mm_and_pd(slip, _mm_mul_pd(ax, r)), _mm_andnot_pd(slip, ax));
@@ -931,13 +944,14 @@ int rw_fastsim_solve_patch(rw_fastsim_ws *ws, const rw_fastsim_input *in, const 
         if (in->friction)
             march_strip_friction(ws, ws->pshape, j, three, kj, 1.0, in->friction);
 #ifdef RW_FASTSIM_SSE2
-        else if (nl == LANES && !three)
-            march_patch_sse2(ws, ws->pshape, j, kj, in->mu);
-#endif
+        else if (nl == LANES)
+            march_patch_sse2(ws, ws->pshape, j, three, kj, in->mu);
+#else
         else if (nl == LANES && three)
             march_patch_block(ws, ws->pshape, j, LANES, 1, kj, in->mu);
         else if (nl == LANES)
             march_patch_block(ws, ws->pshape, j, LANES, 0, kj, in->mu);
+#endif
         else if (three)
             march_patch_block(ws, ws->pshape, j, 1, 1, kj, in->mu);
         else
