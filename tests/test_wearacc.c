@@ -653,7 +653,31 @@ static void test_schema(void **state)
     assert_close(o.bin, 5e-5, 1e-12, 0);
     assert_close(o.wheel_s1, 0.14, 1e-12, 0);
     assert_int_equal(o.rcf, 1);
+    /* the file's defaults are the options' own, and every enum name selects its value */
+    rw_wearacc_options d;
+    rw_wearacc_options_default(&d);
+    assert_int_equal(o.flex, d.flex);
+    assert_int_equal(o.flex, RW_FASTSIM_FLEX_THREE);
+    assert_int_equal(o.bound, d.bound);
+    assert_int_equal(o.tangential, d.tangential);
+    assert_int_equal(o.pressure_cut, d.pressure_cut);
     rw_cfg_free(&rw_wearacc_schema, &o);
+    const struct { const char *yaml; int flex, bound, tangential, cut; } named[] = {
+        {"flexibility: weighted\n", RW_FASTSIM_FLEX_WEIGHTED, RW_FASTSIM_ELLIPTIC, RW_WEARACC_FASTSIM,
+         RW_WEARACC_CUT_HARDNESS},
+        {"flexibility: three\npressure: parabolic\n", RW_FASTSIM_FLEX_THREE, RW_FASTSIM_PARABOLIC,
+         RW_WEARACC_FASTSIM, RW_WEARACC_CUT_HARDNESS},
+        {"tangential: fastrip\npressure_cut: none\n", RW_FASTSIM_FLEX_THREE, RW_FASTSIM_ELLIPTIC,
+         RW_WEARACC_FASTRIP, RW_WEARACC_CUT_NONE},
+    };
+    for (size_t i = 0; i < sizeof named / sizeof named[0]; i++) {
+        assert_int_equal(rw_cfg_load_string(&rw_wearacc_schema, named[i].yaml, "d.yaml", ".", NULL, 0, &o), 0);
+        assert_int_equal(o.flex, named[i].flex);
+        assert_int_equal(o.bound, named[i].bound);
+        assert_int_equal(o.tangential, named[i].tangential);
+        assert_int_equal(o.pressure_cut, named[i].cut);
+        rw_cfg_free(&rw_wearacc_schema, &o);
+    }
 }
 
 int main(void)

@@ -67,7 +67,7 @@ void rw_wearacc_options_default(rw_wearacc_options *o)
     o->nx = 20;
     o->ny = 20;
     o->bound = RW_FASTSIM_ELLIPTIC;
-    o->flex = RW_FASTSIM_FLEX_WEIGHTED;
+    o->flex = RW_FASTSIM_FLEX_THREE;
     o->slip_friction = 0;
     o->friction = dry;
     o->nwheels = 8;
@@ -87,7 +87,8 @@ void rw_wearacc_options_default(rw_wearacc_options *o)
 }
 
 static const char *const bound_names[] = {"elliptic", "parabolic", NULL};
-static const char *const flex_names[] = {"weighted", "three", NULL};
+/* in the order of the RW_FASTSIM_FLEX_* values: the schema stores a name's position */
+static const char *const flex_names[] = {"three", "weighted", NULL};
 static const char *const tsrc_names[] = {"ambient", "contact", NULL};
 static const char *const tang_names[] = {"fastsim", "fastrip", NULL};
 static const char *const cut_names[] = {"none", "hardness", NULL};
@@ -110,8 +111,9 @@ static const rw_cfg_key wearacc_keys[] = {
      .help = "FASTSIM strips (lateral)"},
     {.name = "pressure", .type = RW_CFG_ENUM, .def = "elliptic", .enum_names = bound_names, .offset = OO(bound),
      .help = "traction bound: elliptic Hertz pressure (seeds) or parabolic (Kalker's FASTSIM)"},
-    {.name = "flexibility", .type = RW_CFG_ENUM, .def = "weighted", .enum_names = flex_names, .offset = OO(flex),
-     .help = "FASTSIM flexibility: one weighted L (seeds) or three L1, L2, L3"},
+    {.name = "flexibility", .type = RW_CFG_ENUM, .def = "three", .enum_names = flex_names, .offset = OO(flex),
+     .help = "FASTSIM flexibility: three L1, L2, L3, one per creepage (Kalker) or one weighted L (the seeds' "
+             "formula, PHYSICS §5)"},
     {.name = "tangential", .type = RW_CFG_ENUM, .def = "fastsim", .enum_names = tang_names, .offset = OO(tangential),
      .help = "tangential solver on the Hertz ellipse: fastsim, or fastrip (strip theory, Sichani et al. 2016; "
              "Coulomb, elliptic bound, one flexibility in its slip zones, fastrip.h FR-1, FR-2)"},
