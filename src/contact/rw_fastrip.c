@@ -48,6 +48,7 @@ typedef struct strip_adh {
 #define MEMO 8
 typedef struct unit_tables {
     double ka;
+    int avx; /* the processor has AVX (adh_pairs), asked once per solve */
     int nx, memo_i[MEMO];
     double memo_q[MEMO];
 } unit_tables;
@@ -367,14 +368,14 @@ __attribute__((target("avx"))) static void adh_quads(const strip_view *v, int i1
 
 /* adh_cell on cells i0, i0+1, ... two at a time up to i1 (exclusive); returns the next cell. */
 static int adh_pairs(const strip_view *v, int i0, int i1, const strip_adh *s, const strip_coef *k,
-                     double ka_s, strip_delta *z)
+                     const unit_tables *u, strip_delta *z)
 {
     const double c = v->aj - s->d, h = v->dx, x0 = v->aj - (i0 + 0.5) * h;
-    const adh_par p = { ka_s, s->d, c * c, k->g0 * s->kx, k->g0 * s->ly, k->g0 * s->lyp, k->mu, 2.0 * h };
+    const adh_par p = { u->ka, s->d, c * c, k->g0 * s->kx, k->g0 * s->ly, k->g0 * s->lyp, k->mu, 2.0 * h };
     const __m128d zero = _mm_setzero_pd();
     adh_run r = { _mm_set_pd(x0 - h, x0), zero, zero, zero, zero, i0, 0 };
 #ifdef RW_FASTRIP_AVX
-    if (i1 - i0 >= 4 && __builtin_cpu_supports("avx"))
+    if (i1 - i0 >= 4 && u->avx)
         adh_quads(v, i1, &p, &r);
 #endif
     const __m128d ka = _mm_set1_pd(p.ka), d = _mm_set1_pd(p.d), c2 = _mm_set1_pd(p.c2);
@@ -508,7 +509,7 @@ static void adhesion_zone(const strip_view *v, int na, const strip_adh *s, const
     }
     int i = 0;
 #ifdef RW_FASTRIP_SSE2
-    i = adh_pairs(v, 0, ex0, s, k, u->ka, z);
+    i = adh_pairs(v, 0, ex0, s, k, u, z);
 #endif
     for (; i < ex0; i++) {
         const double t = aj - (i + 0.5) * dx - s->d, w = c * c - t * t;
@@ -683,6 +684,9 @@ int rw_fastrip_solve(rw_fastsim_ws *ws, const rw_fastsim_input *in, rw_fastsim_r
     const strip_coef k = strip_constants(in, C, mp0);
     const int nx = ws->nx;
     unit_tables u = { .ka = bound_scale(ws, in->a), .nx = nx };
+#ifdef RW_FASTRIP_AVX
+    u.avx = __builtin_cpu_supports("avx");
+#endif
     for (int m = 0; m < MEMO; m++)
         u.memo_i[m] = -1;
     double acc[5] = { 0.0, 0.0, 0.0, 0.0, 0.0 }, area = 0.0;

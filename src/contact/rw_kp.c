@@ -384,11 +384,19 @@ static int solve_load(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, 
     return RW_ERROR(RW_ENUMERIC, "Kik-Piotrowski: no approach carries N = %g N (last %g N at %g m)", N, load, d);
 }
 
-int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
-                const rw_kp_options *opt)
+/* The elastic patch carrying N, without the strips' arc lengths (strip_arcs). */
+static int solve_elastic(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
+                         const rw_kp_options *opt)
 {
     RW_CHECK(solve_load(out, ny, gap, N, Estar, guess, opt, 0.0));
     out->p_elastic = out->p_max;
+    return 0;
+}
+
+int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
+                const rw_kp_options *opt)
+{
+    RW_CHECK(solve_elastic(out, ny, gap, N, Estar, guess, opt));
     strip_arcs(out, gap);
     return 0;
 }
@@ -396,8 +404,7 @@ int rw_kp_solve(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double
 int rw_kp_solve_cut(rw_kp_patch *out, int ny, const rw_kp_gap *gap, double N, double Estar, double guess,
                     const rw_kp_options *opt, double p_cut)
 {
-    RW_CHECK(solve_load(out, ny, gap, N, Estar, guess, opt, 0.0));
-    out->p_elastic = out->p_max;
+    RW_CHECK(solve_elastic(out, ny, gap, N, Estar, guess, opt));
     const double p_el = out->p_max;
     if (p_cut > 0.0 && !(p_el <= p_cut)) {
         /* Hertz: the approach grows as s^2 >= p0 / p_c (HZ-P's small-cut limit 8 p0 / (3 pi p_c)) */
